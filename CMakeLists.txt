@@ -14,6 +14,7 @@ option(R3D_OPENMP "Build with OpenMP threading" ON)
 option(R3D_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(R3D_WERROR "Treat warnings in the project's own code as errors" ON)
 option(R3D_BENCHMARKS "Build the Google Benchmark kernels" ON)
+option(R3D_NATIVE "Compile the project's own code for the build machine's CPU (-march=native)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(R3DDependencies)

@@ -6,6 +6,20 @@ target_compile_options(r3d_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -
 if(R3D_WERROR)
     target_compile_options(r3d_options INTERFACE -Werror)
 endif()
+# r3d_native: -march=native for the solver (library `r3d`, `reactor3d`, its tests and benchmarks):
+# the build machine's vector width (glibc's 8-lane vector pow for Johnson-Cook, see
+# physics/vector_math.hpp) and its fused multiply-add, which the compiler contracts a*b+c into.
+# The solver's results then differ from a portable build's at round-off; 1 vs 2 threads and
+# restarts stay bitwise identical within a build. The mesher and the EOS workbench stay portable
+# (their meshes and tables are the same bits on any x86-64), and -DR3D_NATIVE=OFF gives a portable
+# solver. Measured in benchmarks/RESULTS.md (branch `vec9`, and the element geometry vectorised).
+add_library(r3d_native INTERFACE)
+# -fno-math-errno (any build): the solver never reads errno, and a sqrt that may set it is a branch
+# that keeps the compiler from vectorising the element geometry (time/solver.cpp, chunk_geometry).
+target_compile_options(r3d_native INTERFACE -fno-math-errno)
+if(R3D_NATIVE)
+    target_compile_options(r3d_native INTERFACE -march=native)
+endif()
 if(R3D_SANITIZE)
     target_compile_options(r3d_options INTERFACE -fsanitize=address,undefined
                            -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -29,7 +43,8 @@ function(r3d_add_gtest)
         set(T_LABEL unit)
     endif()
     add_executable(${T_NAME} ${T_SOURCES})
-    target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} r3d_testing GTest::gtest_main r3d_options)
+    target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} r3d_testing GTest::gtest_main r3d_options
+                          r3d_native)
     target_compile_definitions(${T_NAME} PRIVATE
         R3D_REFERENCE_DIR="${R3D_REFERENCE_DIR}"
         R3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

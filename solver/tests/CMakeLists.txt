@@ -15,7 +15,7 @@ r3d_add_gtest(NAME test_solver_mesh
     LABEL unit)
 r3d_add_gtest(NAME test_solver_physics
     SOURCES physics/test_kinematics.cpp physics/test_eos.cpp physics/test_strength.cpp
-            physics/test_table_eos.cpp
+            physics/test_table_eos.cpp physics/test_vector_math.cpp
     LIBS r3d
     LABEL unit)
 r3d_add_gtest(NAME test_solver_time

@@ -87,9 +87,9 @@ void MieGruneisenEos::evaluate(std::span<const double> rho, std::span<const doub
     for (std::size_t i = 0; i < rho.size(); ++i) {
         // Three divisions per element (1/rho, 1/(1 + mu), 1/D), the rest by multiplication.
         const double inv_rho = 1.0 / rho[i];
-        const double mu = rho[i] * inv_rho0 - 1.0;
-        const double E = rho0 * e[i]; // J/m^3 of initial volume
-        double P = 0.0, dPdmu = 0.0;  // dP/dmu at constant E
+        const double mu = (rho[i] - rho0) * inv_rho0; // exact rho - rho0 (Sterbenz), mu(rho0) = 0
+        const double E = rho0 * e[i];                 // J/m^3 of initial volume
+        double P = 0.0, dPdmu = 0.0;                  // dP/dmu at constant E
         steinberg_p(k, mu, E, P, dPdmu);
         p[i] = P;
         // c^2 = dP/drho|_e + (P/rho^2) dP/de|_rho, with dmu/drho = 1/rho0, dP/de = rho0 (g0 + b
@@ -111,7 +111,7 @@ bool MieGruneisenEos::evaluate_affine(std::span<const double> rho, std::span<con
     const double rho0 = k.rho0, inv_rho0 = k.inv_rho0, g0 = k.g0, b = k.b;
     for (std::size_t i = 0; i < rho.size(); ++i) {
         const double inv_rho = 1.0 / rho[i];
-        const double mu = rho[i] * inv_rho0 - 1.0;
+        const double mu = (rho[i] - rho0) * inv_rho0; // exact rho - rho0 (Sterbenz), mu(rho0) = 0
         const double E = rho0 * e[i];
         double P = 0.0, dPdmu = 0.0;
         steinberg_p(k, mu, E, P, dPdmu);

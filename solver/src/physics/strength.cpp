@@ -1,6 +1,7 @@
 #include "r3d/physics/strength.hpp"
 
 #include "r3d/physics/kinematics.hpp"
+#include "r3d/physics/vector_math.hpp"
 
 #include <fmt/format.h>
 
@@ -62,6 +63,9 @@ namespace {
     s[1] -= drift;
     s[2] -= drift;
 }
+
+/// Elements per block of JohnsonCookStrength::update_block (its scratch is on the stack).
+constexpr std::size_t kJcBlock = 64;
 
 inline void store(const DeviatoricBatch& b, std::size_t i, const double s[6]) {
     for (int k = 0; k < 6; ++k)
@@ -141,6 +145,19 @@ void JohnsonCookStrength::update(const DeviatoricBatch& b, double dt) const {
         update_plastic_rate(b, dt);
         return;
     }
+    // Blocks of kJcBlock elements in three passes, so that the pow() calls of a block go through
+    // pow_batch (vector lanes, ~4 ns a value with AVX-512 against ~15 ns for scalar pow): (1)
+    // trial stresses and the memo look-ups, then the missing eps_p^n and T*^m in two batches;
+    // (2) the yield tests and the returns' starts, then the first pow of every return in one
+    // batch; (3) the returns' Newton iterations in lockstep rounds, one batch of pow per round
+    // (the same lanes: every eps_p^n is the same function of eps_p, so the memo stays
+    // reproducible).
+    for (std::size_t i0 = 0; i0 < b.n; i0 += kJcBlock)
+        update_block(b, dt, i0, std::min(b.n, i0 + kJcBlock));
+}
+
+void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std::size_t i0,
+                                       std::size_t i1) const {
     const double G = p_.G;
     double* const memo_ep = b.memo[0]; // eps_p the memo was computed for, and eps_p^n
     double* const memo_pw = b.memo[1];
@@ -168,46 +185,79 @@ void JohnsonCookStrength::update(const DeviatoricBatch& b, double dt) const {
     // latency and blocks the divider for ~5; the element cycle had ~20 of them).
     const double inv_3G = 1.0 / (3.0 * G), inv_dT = 1.0 / (p_.Tm - p_.Tr);
     const double inv_rate2 = 2.0 / 3.0 / (p_.eps_dot0 * p_.eps_dot0);
-    for (std::size_t i = 0; i < b.n; ++i) {
+
+    // Pass 1: trial stresses (stored; a return scales them in pass 3), sigma_eq^2, and eps_p^n and
+    // 1 - T*^m from the memos, the misses queued for pow_batch. The memos skip pow() for elastic
+    // elements (eps_p and T unchanged since the last step), the branches for eps_p = 0, T <= Tr.
+    double eq2[kJcBlock], pw0[kJcBlock], thermal[kJcBlock];
+    double qa_x[kJcBlock] = {}, qa_y[kJcBlock], qb_x[kJcBlock] = {},
+           qb_y[kJcBlock]; // {}: GCC's -Wmaybe-uninitialized
+    std::size_t qa_i[kJcBlock], qb_i[kJcBlock], na = 0, nb = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = i - i0;
         double s[6];
         jaumann_trial(b, i, G, dt, s);
-        const double T = b.temperature[i];
+        store(b, i, s);
+        eq2[j] = 1.5 * ddot6(s, s); // sigma_eq^2: the root only for a return
         const double ep = b.eps_p[i];
-        const double eq2 = 1.5 * ddot6(s, s); // sigma_eq^2: the root only for a return
-        double wp = 0.0;
-        // The branches skip pow() for eps_p = 0 and T <= Tr, the memos when eps_p or T did not
-        // change since the last step (elastic elements): pow was a third of the cycle without.
-        double pw0 = 0.0;
+        pw0[j] = 0.0;
         if (ep > 0.0) {
             if (memo && memo_ep[i] == ep) {
-                pw0 = memo_pw[i];
+                pw0[j] = memo_pw[i];
             } else {
-                pw0 = std::pow(ep, p_.n);
-                if (memo) {
-                    memo_ep[i] = ep;
-                    memo_pw[i] = pw0;
-                }
+                qa_i[na] = j;
+                qa_x[na++] = ep;
             }
         }
-        double thermal = 1.0;
+        const double T = b.temperature[i];
+        thermal[j] = 1.0;
         if (memo && memo_T[i] == T) {
-            thermal = memo_th[i];
+            thermal[j] = memo_th[i];
         } else {
             const double Ts = std::clamp((T - p_.Tr) * inv_dT, 0.0, 1.0);
-            thermal = Ts > 0.0 ? 1.0 - std::pow(Ts, p_.m) : 1.0;
-            if (memo) {
+            if (Ts > 0.0) {
+                qb_i[nb] = j;
+                qb_x[nb++] = Ts;
+            } else if (memo) {
                 memo_T[i] = T;
-                memo_th[i] = thermal;
+                memo_th[i] = 1.0;
             }
         }
-        const double hard = p_.A + p_.B * pw0;
-        const double y_low = thermal * hard;
-        if (rate_ge_1 && eq2 <= y_low * y_low) {
-            store(b, i, s);
-            b.plastic_work[i] = 0.0;
-            continue;
+    }
+    if (na > 0)
+        pow_batch(qa_x, p_.n, qa_y, na);
+    if (nb > 0)
+        pow_batch(qb_x, p_.m, qb_y, nb);
+    for (std::size_t q = 0; q < na; ++q) {
+        const std::size_t j = qa_i[q];
+        pw0[j] = qa_y[q];
+        if (memo) {
+            memo_ep[i0 + j] = qa_x[q];
+            memo_pw[i0 + j] = qa_y[q];
         }
-        const double eq = std::sqrt(eq2);
+    }
+    for (std::size_t q = 0; q < nb; ++q) {
+        const std::size_t j = qb_i[q];
+        thermal[j] = 1.0 - qb_y[q];
+        if (memo) {
+            memo_T[i0 + j] = b.temperature[i0 + j];
+            memo_th[i0 + j] = thermal[j];
+        }
+    }
+
+    // Pass 2: the yield tests; each return's start d, refined on the Taylor model, queued with
+    // e = eps_p + d for the first pow of its Newton iteration.
+    double r_eq[kJcBlock], r_k[kJcBlock], r_d[kJcBlock], r_e[kJcBlock] = {}, r_pw[kJcBlock];
+    std::size_t r_i[kJcBlock], nr = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = i - i0;
+        b.plastic_work[i] = 0.0;
+        const double ep = b.eps_p[i];
+        const double hard = p_.A + p_.B * pw0[j];
+        const double y_low = thermal[j] * hard;
+        if (rate_ge_1 && eq2[j] <= y_low * y_low)
+            continue; // elastic: the trial stress stands
+        const double eq = std::sqrt(eq2[j]);
         const double tr3 = (b.D[0][i] + b.D[1][i] + b.D[2][i]) * (1.0 / 3.0);
         const double dd[6] = {b.D[0][i] - tr3, b.D[1][i] - tr3, b.D[2][i] - tr3,
                               b.D[3][i],       b.D[4][i],       b.D[5][i]};
@@ -216,115 +266,163 @@ void JohnsonCookStrength::update(const DeviatoricBatch& b, double dt) const {
         // half the ln of its square (no root).
         const double ratio2 = ddot6(dd, dd) * inv_rate2;
         const double rate = ratio2 > 1.0 ? 1.0 + 0.5 * p_.C * std::log(ratio2) : 1.0;
-        const double k = rate * thermal;
+        const double k = rate * thermal[j];
         const double y0 = k * hard;
-        if (eq > y0) {
-            // Solve f(d) = eq - 3G d - k (A + B (ep + d)^n) = 0 on [0, eq/(3G)]: f is decreasing,
-            // f(0) > 0 >= f(eq/3G). Newton with the analytic slope f' = -3G - k B n (ep +
-            // d)^(n-1) (one pow per iteration), started from the linearised return and kept
-            // inside the bracket by bisection (the slope is unbounded at ep + d = 0 for n < 1).
-            // Newton converges quadratically: a step below 1e-12 d is the error of d itself, and
-            // d is kept (its pow is the new eps_p^n memo). A step below the round-off of f itself,
-            // a few ulp of eq, over the slope (tol_f = 1e-15 eq/3G: a stress error of 1e-15 eq) is
-            // noise, not an error of d: for the small returns of a relaxing element (d ~ 1e-8) the
-            // 1e-12 d test alone asked for a second pow in 99.99 % of the returns of
-            // benchmarks/scenes/fom_block.yaml, whose step only moved d within round-off.
-            // -1 / f'(0) = 1 / (3G + H0) as ep / (3G ep + k B n ep^n): it does not wait for 1/ep
-            // (two chained divisions were the return's slowest path).
-            const double kBn_pw0 = k * p_.B * p_.n * pw0;
-            const double inv_ep = ep > 0.0 ? 1.0 / ep : 0.0;
-            const double inv_s0 = ep > 0.0 ? ep / (3.0 * G * ep + kBn_pw0) : inv_3G;
-            const double H0 = kBn_pw0 * inv_ep;
-            double lo = 0.0, hi = eq * inv_3G, d = (eq - y0) * inv_s0;
-            const double tol_f = 1e-15 * hi;
-            if (ep > 0.0) {
-                // Second order: f ~ f0 - (3G + H0) d + f''(0) d^2 / 2 with f''(0) = H0 (1 - n) / ep
-                // has the root d = d1 (1 + t + 2 t^2 + ...), t = f''(0) d1 / (2 (3G + H0)). For the
-                // small returns of a relaxing element (t ~ 1e-7) it is exact to ~t^2, so the
-                // first Newton step confirms it.
-                const double t = H0 * (1.0 - p_.n) * inv_ep * d * (0.5 * inv_s0);
-                if (std::fabs(t) < 0.05)
-                    d *= 1.0 + t + 2.0 * t * t;
-                // For an increment d <= ep / 20 the return's root is first refined on the Taylor
-                // model (ep + d)^n = ep^n sum_j binom(n, j) (d/ep)^j (10 terms: truncation below
-                // 1e-15 of the hardening) by Newton without pow, so that the pow below
-                // confirms it in one step (before: 2.4 pows per plastic return on
-                // benchmarks/scenes/fom_block.yaml, the start's O(t (d/ep)) error needing a
-                // second Newton step). The pow-based iteration below decides the root as before.
-                if (d <= 0.05 * ep) {
-                    const double kB = k * p_.B * pw0;
-                    // Newton's error after a step s is |f''(xi) / (2 f')| s^2, and for this f
-                    // |f''/f'| = |1 - n| / e H / (3G + H) with H = k B n e^(n-1) <= H0 (e >= ep,
-                    // H falls with e for n < 1; for n > 1 the Taylor branch still has e <= 1.05
-                    // ep): once c2 s^2 <= 1e-14 d the iterate meets the old stop (a further step
-                    // below 1e-14 d), so that further step, one P, P' and a division, is skipped.
-                    // (As c2 s^2 <= 1e-14 d (3G + H0), c2 = |1 - n| H0 / (2 ep), no division.)
-                    const double c2 = newton_c2 * inv_ep * H0, tol2 = 1e-14 * (3.0 * G + H0);
-                    for (int it = 0; it < 4; ++it) {
-                        const double x = d * inv_ep;
-                        const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-                        const double P = ((bn[0] + bn[1] * x) + x2 * (bn[2] + bn[3] * x)) +
-                                         x4 * ((bn[4] + bn[5] * x) + x2 * (bn[6] + bn[7] * x)) +
-                                         x8 * (bn[8] + bn[9] * x);
-                        const double dP =
-                            ((dbn[0] + dbn[1] * x) + x2 * (dbn[2] + dbn[3] * x)) +
-                            x4 * ((dbn[4] + dbn[5] * x) + x2 * (dbn[6] + dbn[7] * x)) + x8 * dbn[8];
-                        const double fm = eq - 3.0 * G * d - k * p_.A - kB * P;
-                        const double step = fm / (3.0 * G + kB * dP * inv_ep);
-                        d += step;
-                        if (!(std::fabs(step) > 1e-14 * d) || !(c2 * step * step > tol2 * d))
-                            break;
-                    }
-                    if (!(d > lo && d < hi)) // keep the bracket (cannot happen for d << ep)
-                        d = (eq - y0) * inv_s0;
+        if (!(eq > y0))
+            continue;
+        // Solve f(d) = eq - 3G d - k (A + B (ep + d)^n) = 0 on [0, eq/(3G)]: f is decreasing,
+        // f(0) > 0 >= f(eq/3G). Newton with the analytic slope f' = -3G - k B n (ep +
+        // d)^(n-1) (one pow per iteration), started from the linearised return and kept
+        // inside the bracket by bisection (the slope is unbounded at ep + d = 0 for n < 1).
+        // -1 / f'(0) = 1 / (3G + H0) as ep / (3G ep + k B n ep^n): it does not wait for 1/ep
+        // (two chained divisions were the return's slowest path).
+        const double kBn_pw0 = k * p_.B * p_.n * pw0[j];
+        const double inv_ep = ep > 0.0 ? 1.0 / ep : 0.0;
+        const double inv_s0 = ep > 0.0 ? ep / (3.0 * G * ep + kBn_pw0) : inv_3G;
+        const double H0 = kBn_pw0 * inv_ep;
+        const double hi = eq * inv_3G;
+        double d = (eq - y0) * inv_s0;
+        if (ep > 0.0) {
+            // Second order: f ~ f0 - (3G + H0) d + f''(0) d^2 / 2 with f''(0) = H0 (1 - n) / ep
+            // has the root d = d1 (1 + t + 2 t^2 + ...), t = f''(0) d1 / (2 (3G + H0)). For the
+            // small returns of a relaxing element (t ~ 1e-7) it is exact to ~t^2, so the
+            // first Newton step confirms it.
+            const double t = H0 * (1.0 - p_.n) * inv_ep * d * (0.5 * inv_s0);
+            if (std::fabs(t) < 0.05)
+                d *= 1.0 + t + 2.0 * t * t;
+            // For an increment d <= ep / 20 the return's root is first refined on the Taylor
+            // model (ep + d)^n = ep^n sum_j binom(n, j) (d/ep)^j (10 terms: truncation below
+            // 1e-15 of the hardening) by Newton without pow, so that the pow below
+            // confirms it in one step (before: 2.4 pows per plastic return on
+            // benchmarks/scenes/fom_block.yaml, the start's O(t (d/ep)) error needing a
+            // second Newton step). The pow-based iteration below decides the root as before.
+            if (d <= 0.05 * ep) {
+                const double kB = k * p_.B * pw0[j];
+                // Newton's error after a step s is |f''(xi) / (2 f')| s^2, and for this f
+                // |f''/f'| = |1 - n| / e H / (3G + H) with H = k B n e^(n-1) <= H0 (e >= ep,
+                // H falls with e for n < 1; for n > 1 the Taylor branch still has e <= 1.05
+                // ep): once c2 s^2 <= 1e-14 d the iterate meets the old stop (a further step
+                // below 1e-14 d), so that further step, one P, P' and a division, is skipped.
+                // (As c2 s^2 <= 1e-14 d (3G + H0), c2 = |1 - n| H0 / (2 ep), no division.)
+                const double c2 = newton_c2 * inv_ep * H0, tol2 = 1e-14 * (3.0 * G + H0);
+                for (int it = 0; it < 4; ++it) {
+                    const double x = d * inv_ep;
+                    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+                    const double P = ((bn[0] + bn[1] * x) + x2 * (bn[2] + bn[3] * x)) +
+                                     x4 * ((bn[4] + bn[5] * x) + x2 * (bn[6] + bn[7] * x)) +
+                                     x8 * (bn[8] + bn[9] * x);
+                    const double dP = ((dbn[0] + dbn[1] * x) + x2 * (dbn[2] + dbn[3] * x)) +
+                                      x4 * ((dbn[4] + dbn[5] * x) + x2 * (dbn[6] + dbn[7] * x)) +
+                                      x8 * dbn[8];
+                    const double fm = eq - 3.0 * G * d - k * p_.A - kB * P;
+                    const double step = fm / (3.0 * G + kB * dP * inv_ep);
+                    d += step;
+                    if (!(std::fabs(step) > 1e-14 * d) || !(c2 * step * step > tol2 * d))
+                        break;
                 }
+                if (!(d > 0.0 && d < hi)) // keep the bracket (cannot happen for d << ep)
+                    d = (eq - y0) * inv_s0;
             }
-            double e_last = -1.0, pw_last = 0.0; // the last pow: (ep + d)^n at e_last
-            for (int it = 0; it < 60; ++it) {
-                const double e = ep + d;
-                const double pw = e > 0.0 ? std::pow(e, p_.n) : 0.0;
-                e_last = e;
-                pw_last = pw;
-                const double f = eq - 3.0 * G * d - k * (p_.A + p_.B * pw);
-                if (f > 0.0)
-                    lo = d;
-                else
-                    hi = d;
-                if (f == 0.0 || hi - lo <= 1e-14 * hi)
-                    break;
+        }
+        r_i[nr] = i;
+        r_eq[nr] = eq;
+        r_k[nr] = k;
+        r_d[nr] = d;
+        r_e[nr++] = ep + d;
+    }
+    // The first pow of every return (e = ep + d > 0 unless ep = d = 0, whose pow is not used).
+    if (nr > 0)
+        pow_batch(r_e, p_.n, r_pw, nr);
+
+    // Pass 3: the returns. Newton converges quadratically: a step below 1e-12 d is the error of d
+    // itself, and d is kept (its pow is the new eps_p^n memo). A step below the round-off of f
+    // itself, a few ulp of eq, over the slope (tol_f = 1e-15 eq/3G: a stress error of 1e-15 eq)
+    // is noise, not an error of d: for the small returns of a relaxing element (d ~ 1e-8) the
+    // 1e-12 d test alone asked for a second pow in 99.99 % of the returns of
+    // benchmarks/scenes/fom_block.yaml, whose step only moved d within round-off.
+    // The iterations run in lockstep rounds over the block's returns, so that each round's pow
+    // of the returns still iterating is one batch (a lone value costs a whole vector call);
+    // each return goes through exactly the steps of its own loop.
+    double r_lo[kJcBlock], r_hi[kJcBlock];
+    std::size_t act[kJcBlock], nact = nr;
+    for (std::size_t r = 0; r < nr; ++r) {
+        act[r] = r;
+        r_lo[r] = 0.0;
+        r_hi[r] = r_eq[r] * inv_3G;
+    }
+    auto finish = [&](std::size_t r, double d, double e_last, double pw_last) {
+        const std::size_t i = r_i[r];
+        const double eq = r_eq[r], ep = b.eps_p[i];
+        const double y = eq - 3.0 * G * d; // = sigma_y(ep + d) at the root
+        const double scale = eq > 0.0 ? y / eq : 0.0;
+        for (int c = 0; c < 6; ++c)
+            b.s[c][i] *= scale;
+        const double ep_new = ep + d;
+        b.eps_p[i] = ep_new;
+        if (memo && ep_new == e_last) { // the loop's last pow was at the new eps_p
+            memo_ep[i] = ep_new;
+            memo_pw[i] = pw_last;
+        }
+        b.plastic_work[i] = y * d;
+    };
+    constexpr int kMaxIterations = 60;
+    for (int it = 0; it < kMaxIterations && nact > 0; ++it) {
+        std::size_t still = 0;
+        for (std::size_t q = 0; q < nact; ++q) {
+            const std::size_t r = act[q];
+            const double eq = r_eq[r], k = r_k[r];
+            double& lo = r_lo[r];
+            double& hi = r_hi[r];
+            const double tol_f = 1e-15 * (eq * inv_3G);
+            double d = r_d[r];
+            const double e = r_e[r]; // eps_p + d
+            const double pw = e > 0.0 ? r_pw[r] : 0.0;
+            const double f = eq - 3.0 * G * d - k * (p_.A + p_.B * pw);
+            if (f > 0.0)
+                lo = d;
+            else
+                hi = d;
+            bool done = f == 0.0 || hi - lo <= 1e-14 * hi;
+            if (!done) {
                 // The Newton step -f/f' = f e / se with se = -f' e = 3G e + k B n pw, and its
                 // test |f/f'| <= tol as |f| e <= tol se: the common one-step return divides by
                 // nothing.
                 const double tol = 1e-12 * d + tol_f;
-                double next;
+                double next = d;
                 if (e > 0.0) {
                     const double se = 3.0 * G * e + k * p_.B * p_.n * pw;
                     if (std::fabs(f) * e <= tol * se)
-                        break;
-                    next = d + f * e / se;
+                        done = true;
+                    else
+                        next = d + f * e / se;
                 } else {
                     next = d + f * inv_3G;
                     if (std::fabs(next - d) <= tol)
-                        break;
+                        done = true;
                 }
-                if (!(next > lo && next < hi))
-                    next = 0.5 * (lo + hi);
-                d = next;
+                if (!done) {
+                    if (!(next > lo && next < hi))
+                        next = 0.5 * (lo + hi);
+                    d = next;
+                }
             }
-            const double y = eq - 3.0 * G * d; // = sigma_y(ep + d) at the root
-            const double scale = eq > 0.0 ? y / eq : 0.0;
-            for (double& sk : s)
-                sk *= scale;
-            const double ep_new = ep + d;
-            b.eps_p[i] = ep_new;
-            if (memo && ep_new == e_last) { // the loop's last pow was at the new eps_p
-                memo_ep[i] = ep_new;
-                memo_pw[i] = pw_last;
+            if (done || it + 1 == kMaxIterations) {
+                finish(r, d, e, pw);
+            } else {
+                r_d[r] = d;
+                r_e[r] = b.eps_p[r_i[r]] + d;
+                act[still++] = r;
             }
-            wp = y * d;
         }
-        store(b, i, s);
-        b.plastic_work[i] = wp;
+        nact = still;
+        if (nact > 0) {
+            double xs[kJcBlock] = {}, ys[kJcBlock];
+            for (std::size_t q = 0; q < nact; ++q)
+                xs[q] = r_e[act[q]];
+            pow_batch(xs, p_.n, ys, nact);
+            for (std::size_t q = 0; q < nact; ++q)
+                r_pw[act[q]] = ys[q];
+        }
     }
 }
 

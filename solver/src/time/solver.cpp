@@ -44,6 +44,61 @@ constexpr std::int64_t kMinParallelBlocks = 8;   ///< (4096 nodes) below: node p
 
 enum BadKind : std::int8_t { kInverted = 1, kNotFinite = 2 };
 
+/// (4)-(5) for the n <= kChunk elements of a chunk, on structure-of-arrays scratch (row k of an
+/// array at [k * kChunk + i]): from the corners' x^{n+1} (cx: x, y, z of corners 0..3), x^{n+1/2}
+/// (cm) and v^{n+1/2} (cv), the strain rate D (6 rows) and spin W (3) at the midpoint
+/// configuration, the new configuration's cofactors C_a (12 rows), its volume and smallest
+/// altitude, and the midpoint volume. No branches, no calls and no aliasing (`__restrict`): the
+/// compiler vectorises the loop (8 elements per instruction with AVX-512; with -fno-math-errno,
+/// so that the roots need no errno path), which takes the roots and divisions of 1/6V and of the
+/// altitude off the element pass's latency chains. A converted or inverted element's lanes are
+/// computed like the others and overwritten by the caller.
+void chunk_geometry(std::int32_t n, const double* __restrict cx, const double* __restrict cm,
+                    const double* __restrict cv, double* __restrict D, double* __restrict W,
+                    double* __restrict cof, double* __restrict v_new, double* __restrict v_mid,
+                    double* __restrict h) {
+    for (std::int32_t i = 0; i < n; ++i) {
+        double x[4], y[4], z[4], xm[4], ym[4], zm[4], vx[4], vy[4], vz[4];
+        for (int a = 0; a < 4; ++a) {
+            x[a] = cx[(3 * a) * kChunk + i];
+            y[a] = cx[(3 * a + 1) * kChunk + i];
+            z[a] = cx[(3 * a + 2) * kChunk + i];
+            xm[a] = cm[(3 * a) * kChunk + i];
+            ym[a] = cm[(3 * a + 1) * kChunk + i];
+            zm[a] = cm[(3 * a + 2) * kChunk + i];
+            vx[a] = cv[(3 * a) * kChunk + i];
+            vy[a] = cv[(3 * a + 1) * kChunk + i];
+            vz[a] = cv[(3 * a + 2) * kChunk + i];
+        }
+        const auto gm = physics::tet_geometry(xm, ym, zm);
+        double L[3][3], d[6], w[3];
+        physics::velocity_gradient(gm, vx, vy, vz, L); // (4)
+        physics::strain_rate_and_spin(L, d, w);        // (5)
+        for (int k = 0; k < 6; ++k)
+            D[k * kChunk + i] = d[k];
+        for (int k = 0; k < 3; ++k)
+            W[k * kChunk + i] = w[k];
+        double h_new = 1.0;
+        const auto g = physics::tet_cofactors(x, y, z, h_new);
+        v_new[i] = g.six_v * (1.0 / 6.0); // tet_geometry's volume, to the bit
+        v_mid[i] = gm.volume;
+        h[i] = h_new;
+        for (int a = 0; a < 4; ++a)
+            for (int k = 0; k < 3; ++k)
+                cof[(3 * a + k) * kChunk + i] = g.cof[a][k];
+    }
+}
+
+/// The corner coordinates of element e of the mesh as it was read.
+void mesh_corners(const mesh::TetMesh& m, std::size_t e, double x[4], double y[4], double z[4]) {
+    for (int a = 0; a < 4; ++a) {
+        const auto k = m.tets[4 * e + a];
+        x[a] = m.x[k];
+        y[a] = m.y[k];
+        z[a] = m.z[k];
+    }
+}
+
 } // namespace
 
 int set_threads(int n) {
@@ -135,7 +190,11 @@ Solver::Solver(Model model) : model_(std::move(model)) {
     nodes_.mass.assign(nn, 0.0);
     for (std::size_t e = 0; e < ne; ++e) {
         const auto& mat = model_.materials[E.material[e]];
-        E.volume[e] = mesh::signed_volume(m, e);
+        // physics::tet_volume, compiled with the cycle's own flags (mesh::signed_volume is the
+        // portable mesher's): an element at rest keeps its volume to the bit.
+        double cx[4], cy[4], cz[4];
+        mesh_corners(m, e, cx, cy, cz);
+        E.volume[e] = physics::tet_volume(cx, cy, cz);
         E.mass[e] = mat.rho0 * E.volume[e];
         E.temperature[e] = mat.T0;
         double rho = mat.rho0, en = 0.0, p = 0.0, c = 0.0;
@@ -288,12 +347,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
     double dt_min = std::numeric_limits<double>::infinity();
     for (std::size_t e = 0; e < ne; ++e) {
         double x[4], y[4], z[4];
-        for (int a = 0; a < 4; ++a) {
-            const auto n = m.tets[4 * e + a];
-            x[a] = m.x[n];
-            y[a] = m.y[n];
-            z[a] = m.z[n];
-        }
+        mesh_corners(m, e, x, y, z);
         double h = 1.0; // the smallest altitude, as in element_pass
         (void)physics::tet_geometry(x, y, z, &h);
         const auto& mat = model_.materials[E.material[e]];
@@ -568,6 +622,32 @@ void Solver::element_pass() {
         const auto& fail = mat.failure;
         const bool distortion_fails = fail.enabled && fail.distortion;
         std::int32_t nfailed = 0;
+        // (4)-(5) in three loops: the corners' gather (indirect loads, and the compatible work
+        // of f^n), the geometry and kinematics of the whole chunk (chunk_geometry, vectorised),
+        // then per element the rare cases (converted, inverted) and the rest.
+        double cx_n1[12][kChunk], cx_mid[12][kChunk],
+            cv_mid[12][kChunk]; // x^{n+1}, x^{n+1/2}, v^{n+1/2}
+        double vmid_g[kChunk], vnew_g[kChunk];
+        for (std::int32_t i = 0; i < n; ++i) {
+            const std::int64_t e = ch.begin + i;
+            const double* fo = E.corner_force.data() + 12 * e; // f^n, overwritten below
+            double wc = 0.0;
+            for (int a = 0; a < 4; ++a) {
+                // x^{n+1}, v^{n+1/2}, dv of the corner from the node pass's interleaved copy.
+                const double* p = pack + kPack * conn[4 * e + a];
+                for (int k = 0; k < 3; ++k) {
+                    cx_n1[3 * a + k][i] = p[k];
+                    cv_mid[3 * a + k][i] = p[3 + k];
+                    // Midpoint configuration x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2}.
+                    cx_mid[3 * a + k][i] = p[k] - 0.5 * dt * p[3 + k];
+                }
+                // Compatible work of f^n over [n-1/2, n+1/2] (see solver.hpp).
+                wc -= fo[3 * a] * (p[3] - 0.5 * p[6]) + fo[3 * a + 1] * (p[4] - 0.5 * p[7]) +
+                      fo[3 * a + 2] * (p[5] - 0.5 * p[8]);
+            }
+            Wc[i] = wc * dt_avg;
+        }
+        chunk_geometry(n, cx_n1[0], cx_mid[0], cv_mid[0], D[0], W[0], cof[0], vnew_g, vmid_g, h);
         for (std::int32_t i = 0; i < n; ++i) {
             const std::int64_t e = ch.begin + i;
             ep_old[i] = E.eps_p[e];
@@ -589,39 +669,8 @@ void Solver::element_pass() {
                 Wc[i] = 0.0;
                 continue;
             }
-            double x[4], y[4], z[4], xm[4], ym[4], zm[4], vx[4], vy[4], vz[4];
-            const double* fo = E.corner_force.data() + 12 * e; // f^n, overwritten below
-            double wc = 0.0;
-            for (int a = 0; a < 4; ++a) {
-                // x^{n+1}, v^{n+1/2}, dv of the corner from the node pass's interleaved copy.
-                const double* p = pack + kPack * conn[4 * e + a];
-                x[a] = p[0];
-                y[a] = p[1];
-                z[a] = p[2];
-                vx[a] = p[3];
-                vy[a] = p[4];
-                vz[a] = p[5];
-                // Compatible work of f^n over [n-1/2, n+1/2] (see solver.hpp).
-                wc -= fo[3 * a] * (vx[a] - 0.5 * p[6]) + fo[3 * a + 1] * (vy[a] - 0.5 * p[7]) +
-                      fo[3 * a + 2] * (vz[a] - 0.5 * p[8]);
-                // Midpoint configuration x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2}.
-                xm[a] = x[a] - 0.5 * dt * vx[a];
-                ym[a] = y[a] - 0.5 * dt * vy[a];
-                zm[a] = z[a] - 0.5 * dt * vz[a];
-            }
-            Wc[i] = wc * dt_avg;
-            const auto gm = physics::tet_geometry(xm, ym, zm);
-            double L[3][3], d[6], w[3];
-            physics::velocity_gradient(gm, vx, vy, vz, L); // (4)
-            physics::strain_rate_and_spin(L, d, w);        // (5)
-            for (int k = 0; k < 6; ++k)
-                D[k][i] = d[k];
-            for (int k = 0; k < 3; ++k)
-                W[k][i] = w[k];
-            double h_new = 1.0;
-            const auto g = physics::tet_cofactors(x, y, z, h_new);
-            const double v_new = g.six_v * (1.0 / 6.0); // tet_geometry's volume, to the bit
-            if (!(v_new > 0.0) || !(gm.volume > 0.0)) {
+            const double d[6] = {D[0][i], D[1][i], D[2][i], D[3][i], D[4][i], D[5][i]};
+            if (!(vnew_g[i] > 0.0) || !(vmid_g[i] > 0.0)) {
                 if (distortion_fails) {
                     if (!E.failure_cause[e]) {
                         E.failure_cause[e] = physics::kDistortion;
@@ -642,12 +691,8 @@ void Solver::element_pass() {
                 for (int k = 0; k < 3; ++k)
                     W[k][i] = 0.0;
             } else {
-                Vnew[i] = v_new;
-                Vmid[i] = gm.volume;
-                h[i] = h_new;
-                for (int a = 0; a < 4; ++a)
-                    for (int k = 0; k < 3; ++k)
-                        cof[3 * a + k][i] = g.cof[a][k];
+                Vnew[i] = vnew_g[i];
+                Vmid[i] = vmid_g[i];
             }
             // The volume the EOS sees: the element's own, or V0_e mean_a J_a (nodal_pressure).
             VB[i] = Vnew[i];

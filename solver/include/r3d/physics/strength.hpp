@@ -120,6 +120,7 @@ public:
 
 private:
     void update_plastic_rate(const DeviatoricBatch& b, double dt) const;
+    void update_block(const DeviatoricBatch& b, double dt, std::size_t i0, std::size_t i1) const;
     JohnsonCookParams p_;
 };
 
