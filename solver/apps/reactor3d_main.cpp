@@ -68,11 +68,14 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "reactor3d run: give either SCENE or --restart CHECKPOINT\n");
                 return 2;
             }
-            const auto sum = r3d::io::run_scene(run_opt);
-            std::string table = sum.timer_table;
-            while (!table.empty() && table.back() == '\n')
-                table.pop_back();
-            fmt::print("{}\n{}\n", table, sum.fom_line());
+            try {
+                fmt::print("{}\n", r3d::io::run_scene(run_opt).report());
+            } catch (const r3d::io::Interrupted& stopped) {
+                // The segment's figures, then the message and exit code of an interruption.
+                fmt::print("{}\n", stopped.summary.report());
+                std::fflush(stdout);
+                throw;
+            }
         }
         return 0;
     });

@@ -13,6 +13,7 @@
 #include <csignal>
 #include <filesystem>
 #include <memory>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace r3d::io {
@@ -63,6 +64,15 @@ std::size_t state_bytes(const time::Solver& S) {
 }
 
 } // namespace
+
+std::string RunSummary::report() const {
+    std::string table = timer_table;
+    while (!table.empty() && table.back() == '\n')
+        table.pop_back();
+    const double per_tet = tets > 0 ? double(peak_rss_bytes) / double(tets) : 0.0;
+    return fmt::format("peak RSS {:.1f} MB ({:.0f} bytes per tet)\n{}\n{}",
+                       double(peak_rss_bytes) / 1e6, per_tet, table, fom_line());
+}
 
 std::string RunSummary::fom_line() const {
     return fmt::format("FOM tets={} cycles={} threads={} wall_s={:.3f} ns_per_tet_cycle={:.2f}",
@@ -154,6 +164,20 @@ RunSummary run_scene(const RunOptions& opt) {
     const double t_begin = S.time();
     const std::int64_t cycle_begin = S.cycle();
     auto last_progress = clock::now();
+    // The cycles' figures, also for a run stopped early.
+    auto summarize = [&] {
+        sum.cycles = S.cycle() - cycle_begin;
+        sum.final_energies = S.energies();
+        sum.cycle_s = S.cycle_seconds();
+        sum.ns_per_tet_cycle = sum.cycles > 0 ? 1e9 * sum.cycle_s * double(sum.threads) /
+                                                    (double(sum.tets) * double(sum.cycles))
+                                              : 0.0;
+        sum.wall_s = std::chrono::duration<double>(clock::now() - t_start).count();
+        sum.timer_table = timers.table();
+        rusage ru{};
+        if (::getrusage(RUSAGE_SELF, &ru) == 0)
+            sum.peak_rss_bytes = static_cast<std::size_t>(ru.ru_maxrss) * 1024; // KiB on Linux
+    };
     SignalGuard signals;
     try {
         while (S.time() < scene.end_time &&
@@ -168,13 +192,15 @@ RunSummary run_scene(const RunOptions& opt) {
             if (stop) {
                 checkpoint(ckpt_path);
                 out.finish({{"interrupted", 1.0}});
+                summarize();
                 throw Interrupted(
                     fmt::format("{} at t = {:.6e} s (cycle {}); checkpoint written; continue with "
                                 "'reactor3d run --restart {}'",
                                 g_signal == SIGTERM  ? "stopped by SIGTERM"
                                 : g_signal == SIGINT ? "stopped by SIGINT"
                                                      : "stopped as asked (--stop-after)",
-                                S.time(), S.cycle(), ckpt_path));
+                                S.time(), S.cycle(), ckpt_path),
+                    sum);
             }
             const auto now = clock::now();
             if (std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
@@ -204,13 +230,7 @@ RunSummary run_scene(const RunOptions& opt) {
     // The end state is always a frame (also when max_cycles stopped the run before end_time).
     if (out.frames() == 0 || next_frame < scene.output_times.size() || S.time() < scene.end_time)
         output(true);
-    sum.cycles = S.cycle() - cycle_begin;
-    sum.final_energies = S.energies();
-    sum.cycle_s = S.cycle_seconds();
-    sum.ns_per_tet_cycle = sum.cycles > 0 ? 1e9 * sum.cycle_s * double(sum.threads) /
-                                                (double(sum.tets) * double(sum.cycles))
-                                          : 0.0;
-    sum.wall_s = std::chrono::duration<double>(clock::now() - t_start).count();
+    summarize();
     {
         Timers::Scope s(timers, id_output);
         out.finish({{"fom_tets", double(sum.tets)},
@@ -221,8 +241,7 @@ RunSummary run_scene(const RunOptions& opt) {
                     {"bytes_per_tet", double(sum.bytes_per_tet)},
                     {"final_total_error_rel", sum.final_energies.total_error_rel}});
     }
-    sum.wall_s = std::chrono::duration<double>(clock::now() - t_start).count();
-    sum.timer_table = timers.table();
+    summarize();
     log::info("done: t {:.4e} s after {} cycles; energy error {:+.3e}; {} frames in {}/", S.time(),
               S.cycle(), sum.final_energies.total_error_rel, out.frames(), sum.out_dir);
     return sum;

@@ -26,12 +26,6 @@ struct RunOptions {
     bool full_surface_rebuild = false;  ///< Solver::set_full_surface_rebuild (measurements)
 };
 
-/// The run was stopped by SIGINT/SIGTERM (or stop_after_cycle) after writing a checkpoint.
-class Interrupted : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
 struct RunSummary {
     std::int64_t tets = 0, nodes = 0, cycles = 0;
     int threads = 1;
@@ -42,8 +36,20 @@ struct RunSummary {
     time::Energies final_energies;
     std::string out_dir;
     std::string timer_table;
+    std::size_t peak_rss_bytes = 0; ///< the process's peak resident set (getrusage), bytes
     /// "FOM tets=... cycles=... threads=... wall_s=... ns_per_tet_cycle=..."
     std::string fom_line() const;
+    /// What `reactor3d run` prints at the end: the peak memory, the time by phase and the FOM
+    /// line (the last line).
+    std::string report() const;
+};
+
+/// The run was stopped by SIGINT/SIGTERM (or stop_after_cycle) after writing a checkpoint; the
+/// summary covers the cycles run until then (so an interrupted segment is measured too).
+class Interrupted : public std::runtime_error {
+public:
+    Interrupted(const std::string& what, RunSummary s) : std::runtime_error(what), summary(s) {}
+    RunSummary summary;
 };
 
 /// Runs the scene (or continues a checkpoint). Bad input throws yaml::InputError /
