@@ -33,6 +33,8 @@ PenaltyContact::PenaltyContact(const ContactParams& p, const mesh::TetMesh& ref,
     if (elem_body_.size() != ref.num_tets() || elem_modulus_.size() != ref.num_tets())
         throw std::invalid_argument("contact: one body index and modulus per element expected");
     gap0_.assign(ref.num_nodes(), std::numeric_limits<double>::infinity());
+    gap_face_.assign(ref.num_nodes(), -1);
+    gap_depth_.assign(ref.num_nodes(), 0.0);
     rebuild_surface(ref);
 }
 
@@ -50,6 +52,15 @@ void PenaltyContact::face_constants(const mesh::TetMesh& m, std::size_t f) {
     face_k_[f] = p_.penalty * elem_modulus_[e] * A * A / V;
     face_h_[f] = 3.0 * V / A;
     face_dmax_[f] = p_.depth * face_h_[f];
+    // Identity of the face that survives surface updates and restarts: element and the local
+    // index of the element's node that is not on it.
+    int local = 0;
+    for (int a = 0; a < 4; ++a) {
+        const auto v = m.tets[4 * e + static_cast<std::size_t>(a)];
+        if (v != fn[0] && v != fn[1] && v != fn[2])
+            local = a;
+    }
+    face_key_[f] = 4 * static_cast<std::int64_t>(e) + local;
 }
 
 void PenaltyContact::surface_changed() {
@@ -68,6 +79,7 @@ void PenaltyContact::rebuild_surface(const mesh::TetMesh& m, std::span<const std
     face_k_.resize(nf);
     face_dmax_.resize(nf);
     face_h_.resize(nf);
+    face_key_.resize(nf);
     for (std::size_t f = 0; f < nf; ++f)
         face_constants(m, f);
     surface_changed();
@@ -81,15 +93,18 @@ void PenaltyContact::update_surface(const mesh::TetMesh& m, std::span<const std:
     const auto nf = surf_.num_faces();
     // Keep the constants of the faces that stay, compute those of the new ones.
     std::vector<double> k(nf), dmax(nf), h(nf);
+    std::vector<std::int64_t> key(nf);
     for (std::size_t f = 0; f < nf; ++f)
         if (const auto o = old_face_[f]; o >= 0) {
             k[f] = face_k_[static_cast<std::size_t>(o)];
             dmax[f] = face_dmax_[static_cast<std::size_t>(o)];
             h[f] = face_h_[static_cast<std::size_t>(o)];
+            key[f] = face_key_[static_cast<std::size_t>(o)];
         }
     face_k_ = std::move(k);
     face_dmax_ = std::move(dmax);
     face_h_ = std::move(h);
+    face_key_ = std::move(key);
     for (std::size_t f = 0; f < nf; ++f)
         if (old_face_[f] < 0)
             face_constants(m, f);
@@ -332,15 +347,20 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
             best_n[2] = nv[2];
         }
         if (best_f < 0) {
-            if (advance)
+            if (advance) {
                 gap0_[s] = std::numeric_limits<double>::infinity(); // inside no face
+                gap_face_[s] = -1;
+            }
             continue;
         }
         // Contact onset: the part of the depth that the approach over one step cannot explain
         // is the rest gap (see rest_gap()): a node that arrives from outside starts at g0 = 0 as
-        // ever, one found deep starts with no more stored energy than an arriving one.
-        double g0 = gap0_[s];
-        if (!(g0 <= 0.0)) {
+        // ever, one found deep starts with no more stored energy than an arriving one. The same
+        // when the node passes to another face (a face appeared, or the one it was on no longer
+        // holds it, rest_face()): its pushed penetration p = d - g0 may change by no more than one
+        // step's normal approach |v_n| dt (coplanar faces: p as before, continuous), so a face
+        // that finds the node deep does not push it out at once.
+        auto approach = [&] { // relative normal velocity (< 0: approaching) times dt
             const auto* fb = &S.face_nodes[3 * best_f];
             const double ws = best_w[0] + best_w[1] + best_w[2];
             double vn = 0.0;
@@ -350,10 +370,24 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                        (best_w[0] * v[fb[0]] + best_w[1] * v[fb[1]] + best_w[2] * v[fb[2]]) / ws) *
                       best_n[c];
             }
-            g0 = std::min(0.0, best_d + std::fabs(vn) * dt);
+            return vn * dt;
+        };
+        const auto key = face_key_[static_cast<std::size_t>(best_f)];
+        double g0 = gap0_[s];
+        if (!(g0 <= 0.0))
+            g0 = std::min(0.0, best_d + std::fabs(approach()));
+        else if (key != gap_face_[s] && gap_face_[s] != kRestFaceUnknown) {
+            // p = d - g0 as the old rest gap gives it, kept within one step's approach of the
+            // previous p (and p >= d: g0 <= 0).
+            const double a = std::fabs(approach()), p0 = std::min(0.0, gap_depth_[s] - g0);
+            const double p = std::max(best_d, std::clamp(best_d - g0, p0 - a, p0 + a));
+            g0 = best_d - p;
         }
-        if (advance)
+        if (advance) {
             gap0_[s] = g0;
+            gap_face_[s] = key;
+            gap_depth_[s] = best_d;
+        }
         const double pen = best_d - g0; // < 0: pushed
         if (!(pen < 0.0)) {
             if (advance)

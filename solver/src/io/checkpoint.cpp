@@ -1,10 +1,12 @@
 #include "r3d/io/checkpoint.hpp"
 
 #include "r3d/common/h5.hpp"
+#include "r3d/common/log.hpp"
 #include "r3d/common/yaml.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <filesystem>
@@ -116,8 +118,11 @@ void write_checkpoint(const std::string& path, const time::Solver& solver,
             flags[e] = E.alive[e] | (E.failure_cause[e] << 1);
         ge.write("alive_and_cause", flags);
     }
-    if (const auto* pc = solver.contact())
+    if (const auto* pc = solver.contact()) {
         gn.write("contact_rest_gap", pc->rest_gap());
+        gn.write("contact_rest_face", pc->rest_face());
+        gn.write("contact_rest_depth", pc->rest_depth());
+    }
     const auto& P = solver.particles().state();
     auto gp = root.create_group("particles");
     gp.set_attr("count", static_cast<std::int64_t>(P.size()));
@@ -207,8 +212,29 @@ void restore_checkpoint(const std::string& path, time::Solver& solver) {
             std::memcpy(P.origin.data(), org.data(), count * sizeof(std::int64_t));
         }
     }
-    if (auto* pc = solver.mutable_contact())
+    if (auto* pc = solver.mutable_contact()) {
         load(gn, "contact_rest_gap", pc->mutable_rest_gap());
+        if (!gn.has("contact_rest_face") && !gn.has("contact_rest_depth")) {
+            // Written before the rest gap kept its face (2026-12-14): every node's face is
+            // unknown, and a node in contact adopts the first face found as its rest gap's own,
+            // as the rule before it did (PenaltyContact::kRestFaceUnknown).
+            auto& faces = pc->mutable_rest_face();
+            std::fill(faces.begin(), faces.end(), contact::PenaltyContact::kRestFaceUnknown);
+            log::warn("{}: no {}/contact_rest_face (a checkpoint from before the per-face rest "
+                      "gap): each node in contact keeps its rest gap on the first face found; "
+                      "not bit for bit what the binary that wrote it would continue",
+                      path, gn.path());
+        } else {
+            load(gn, "contact_rest_depth", pc->mutable_rest_depth());
+            const auto rf = gn.read_int64("contact_rest_face").values;
+            auto& dst = pc->mutable_rest_face();
+            if (rf.size() != dst.size())
+                throw yaml::InputError(fmt::format("{}: {}/contact_rest_face has {} values, "
+                                                   "expected {}",
+                                                   path, gn.path(), rf.size(), dst.size()));
+            std::memcpy(dst.data(), rf.data(), dst.size() * sizeof(std::int64_t));
+        }
+    }
     solver.set_clock(c);
     solver.rebuild_after_restore();
 }

@@ -449,3 +449,98 @@ TEST(PenaltyContact, NoEnergyFromContactsThatStartInsideAfterConversions) {
     EXPECT_LE(cw_max, 1e-5 * E0);
     EXPECT_LT(err_max, 1e-12);
 }
+
+// A node pushed by one face that passes to another (a conversion exposed it, the node's normal
+// turned, or the first face no longer holds the node) must not be pushed by its whole depth in the
+// new one: its pushed penetration carries over, changed by one step's normal approach only
+// (PenaltyContact::rest_face). The reactor demo (papers/reactor3d-2017) released +2.5e3 J
+// (5.8e-4 E0) in one cycle from one node that passed from a face it was 0.14 mm in to a face of
+// the same element that found it 5.9 mm in. Here: a unit tet (body 0) and the apex of a second
+// tet (body 1). The apex enters face z = 0 by 1 mm while its normal (0, 0.2, 1) does not face
+// face y = 0 (cosine -0.2); then body 1 turns (apex normal (0, 1, 1)) and the apex slides
+// tangentially past the edge x + y = 1 of face z = 0 (weight -0.06): face y = 0 (the same element,
+// the same stiffness) now holds it 0.45 m deep. The push stays k * 1 mm (before: k * 0.45 m).
+TEST(PenaltyContact, PassingToAFaceThatFindsTheNodeDeepDoesNotPushItOut) {
+    mesh::TetMesh m;
+    auto node = [&](double x, double y, double z) {
+        m.x.push_back(x);
+        m.y.push_back(y);
+        m.z.push_back(z);
+    };
+    node(0, 0, 0);
+    node(1, 0, 0);
+    node(0, 1, 0);
+    node(0, 0, 1);
+    // Apex p and a base of body 1 in the plane normal to nrm, 0.42 m behind p: the apex's
+    // area-weighted normal is nrm (the three faces at p sum to minus the base's area vector).
+    auto base = [](const double p[3], const double nrm_in[3], double out[9]) {
+        const double l =
+            std::sqrt(nrm_in[0] * nrm_in[0] + nrm_in[1] * nrm_in[1] + nrm_in[2] * nrm_in[2]);
+        const double nr[3] = {nrm_in[0] / l, nrm_in[1] / l, nrm_in[2] / l};
+        const double u[3] = {1, 0, 0}, w[3] = {0, nr[2], -nr[1]}; // w = nr x u
+        for (int i = 0; i < 3; ++i) {
+            const double a = 2.0 * M_PI * i / 3.0, r = 0.3;
+            for (int c = 0; c < 3; ++c)
+                out[3 * i + c] =
+                    p[c] - 0.42 * nr[c] + r * (std::cos(a) * u[c] + std::sin(a) * w[c]);
+        }
+    };
+    const double p0[3] = {0.53, 0.45, -0.0005}, n0[3] = {0, 0.2, 1};
+    double b[9];
+    base(p0, n0, b);
+    node(p0[0], p0[1], p0[2]);
+    for (int i = 0; i < 3; ++i)
+        node(b[3 * i], b[3 * i + 1], b[3 * i + 2]);
+    m.tets = {0, 1, 2, 3, 5, 6, 7, 4};
+    m.region = {0, 0};
+    if (mesh::signed_volume(m, 1) < 0.0)
+        std::swap(m.tets[5], m.tets[6]);
+    ASSERT_GT(mesh::signed_volume(m, 0), 0.0);
+    ASSERT_GT(mesh::signed_volume(m, 1), 0.0);
+    contact::ContactParams cp{
+        .enabled = true, .self = false, .friction = 0.0, .penalty = 0.1, .depth = 0.5};
+    contact::PenaltyContact pc(cp, m, {0, 1}, {1.0e9, 1.0e9});
+    std::vector<double> x = m.x, y = m.y, z = m.z, vx(8, 0.0), vy(8, 0.0), vz(8, 0.0), mass(8, 1.0),
+                        f(24, 0.0);
+    const double dt = 1e-6;
+    auto eval = [&] {
+        std::fill(f.begin(), f.end(), 0.0);
+        pc.compute({x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), mass.data()}, dt,
+                   f, true, true);
+        for (const auto& p : pc.pairs())
+            if (p.node == 4)
+                return std::sqrt(p.force[0] * p.force[0] + p.force[1] * p.force[1] +
+                                 p.force[2] * p.force[2]);
+        return 0.0;
+    };
+    EXPECT_EQ(eval(), 0.0); // outside face z = 0, not facing face y = 0
+    // In through face z = 0 by 1 mm in one step (approach 1.5 mm > depth: rest gap 0).
+    z[4] = 0.001;
+    vz[4] = 0.0015 / dt;
+    const double f1 = eval();
+    const double k = 0.1 * 1.0e9 * 0.25 / (1.0 / 6.0); // penalty M A^2 / V of the unit tet's faces
+    EXPECT_NEAR(f1, k * 0.001, 1e-9 * k * 0.001);
+    // Body 1 turns, the apex slides past the edge x + y = 1 of face z = 0; face y = 0 holds it.
+    const double p2[3] = {0.61, 0.45, 0.001}, n2[3] = {0, 1, 1};
+    base(p2, n2, b);
+    x[4] = p2[0];
+    vx[4] = 0.08 / dt;
+    vz[4] = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        x[5 + i] = b[3 * i];
+        y[5 + i] = b[3 * i + 1];
+        z[5 + i] = b[3 * i + 2];
+    }
+    const double f2 = eval();
+    const contact::ContactPair* pair = nullptr;
+    for (const auto& p : pc.pairs())
+        if (p.node == 4)
+            pair = &p;
+    ASSERT_NE(pair, nullptr);
+    EXPECT_NEAR(pair->gap, -0.45, 1e-12);
+    EXPECT_NEAR(pair->force[1], -f2, 1e-9 * f2); // pushed out along -y: by face y = 0
+    std::printf("[ measured ] push after the change of face %.6g N, before it %.6g N (the whole "
+                "depth would give %.6g N)\n",
+                f2, f1, k * 0.45);
+    EXPECT_NEAR(f2, f1, 1e-9 * f1);
+}

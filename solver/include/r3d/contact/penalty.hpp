@@ -113,6 +113,17 @@ public:
     /// its current depth; it resets to +inf when the node leaves. Checkpointed.
     const std::vector<double>& rest_gap() const { return gap0_; }
     std::vector<double>& mutable_rest_gap() { return gap0_; }
+    /// Per node, the face its rest gap was taken on (4 element + local face; -1: none) and the
+    /// node's depth in it at the last evaluation, m: when the node passes to another face, its
+    /// pushed penetration p = d - d0 (d0 the old rest gap) is kept within |v_n| dt of the previous
+    /// one, p_prev - |v_n| dt <= p <= p_prev + |v_n| dt, and p >= d (d0 <= 0). Checkpointed.
+    /// rest_face() of a node whose face is not known (a checkpoint from before the rule): the
+    /// first face found is adopted as the rest gap's own, as the rule before it did.
+    static constexpr std::int64_t kRestFaceUnknown = -2;
+    const std::vector<std::int64_t>& rest_face() const { return gap_face_; }
+    std::vector<std::int64_t>& mutable_rest_face() { return gap_face_; }
+    const std::vector<double>& rest_depth() const { return gap_depth_; }
+    std::vector<double>& mutable_rest_depth() { return gap_depth_; }
 
     const Surface& surface() const { return surf_; }
     const std::vector<ContactPair>& pairs() const { return pairs_; }
@@ -133,6 +144,7 @@ private:
     std::vector<double> face_k_;         ///< penalty stiffness per face, N/m
     std::vector<double> face_dmax_;      ///< depth limit per face, m
     std::vector<double> face_h_;         ///< altitude 3 V / A of the face's element, m
+    std::vector<std::int64_t> face_key_; ///< 4 element + local face (the node not on it)
     std::vector<std::int32_t> old_face_; ///< scratch of update_surface
     double hmin_ = 0.0;                  ///< smallest face altitude, m
     // Candidate lists (CSR over surface nodes) and the positions at the last rebuild.
@@ -140,7 +152,9 @@ private:
     std::vector<double> xref_; ///< 3 per surface node
     double margin_ = 0.0;
     bool have_lists_ = false;
-    std::vector<double> gap0_; ///< rest gap per node (see rest_gap())
+    std::vector<double> gap0_;           ///< rest gap per node (see rest_gap())
+    std::vector<std::int64_t> gap_face_; ///< face of the rest gap per node (see rest_face())
+    std::vector<double> gap_depth_;      ///< depth at the last evaluation per node
     std::int64_t rebuilds_ = 0;
     // Spatial hash scratch (kept between rebuilds: no allocation once sized).
     std::vector<double> box_; ///< 6 per face: inflated lo, hi
