@@ -1,0 +1,48 @@
+# The model reactor (TOPAZ-II-class, README.md) striking a rigid surface at 200 m/s, bottom first,
+# run to 685 us. The medium scene (reactor_medium.yaml: UO2 rods in steel cladding, particle face
+# contact on) on a mesh of the demo's size (about 1e5 cells), the coarsest point of the resolution
+# study (README.md, "Resolution study"). Geometry: `reactor3d mesh reactor-geometry --fuel-radius
+# 0.0085 --target-tets 1.4e5`.
+end_time: 6.85e-4
+courant: 0.6
+output:
+  interval: 2.5e-5          # 28 frames; frames at t = 0 and at the end always
+  energy_every: 20
+  checkpoint_interval: 1.0e-4
+materials:
+  # Strength and failure: each parameter's source is in its eos_lab material file.
+  Be:
+    file: Be
+    eos: mie_gruneisen
+    strength: perfectly_plastic                     # Steinberg 1996 G0, Y0
+    failure: {spall: file, plastic_strain: 0.1, distortion: true}
+  ZrH:
+    file: ZrH
+    eos: mie_gruneisen
+    strength: elastic
+    failure: {principal_stress: file, distortion: true}   # brittle hydride
+  UO2:
+    file: UO2
+    eos: mie_gruneisen
+    strength: elastic
+    failure: {principal_stress: file, distortion: true}   # brittle ceramic fuel
+  Steel:
+    file: SS304
+    eos: mie_gruneisen
+    strength: perfectly_plastic                     # Steinberg 1996 G0, Y0
+    failure: {spall: file, plastic_strain: 0.5, distortion: true}
+  B4C:
+    file: B4C
+    eos: mie_gruneisen
+    strength: perfectly_plastic
+    failure: {principal_stress: file, distortion: true}
+bodies:
+  - name: reactor
+    geometry: reactor_demo_clad.geom.yaml
+    materials: {1: ZrH, 2: UO2, 3: Steel, 5: Be, 6: Be, 7: B4C, 8: Be, 9: Be}
+    velocity: [0, 0, -200]
+    formulation: nodal_pressure
+walls:
+  - {point: [0, 0, -1.0e-4], normal: [0, 0, 1]}   # the hard surface, 0.1 mm below the object
+particles: {stiffness: 2.0e8, restitution: 0.5, friction: 0.3}   # k ~ E r / 10; the soft law (default) caps light pairs at m* (0.2/dt)^2, so the DEM law does not bound the step
+contact: {self: true}       # pieces of the mesh that break apart keep colliding
