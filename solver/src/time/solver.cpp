@@ -21,10 +21,11 @@
 #define R3D_OMP_FOR_IF_GO_PARALLEL _Pragma("omp parallel for schedule(static) if (go_parallel)")
 // The element pass: the cost of a chunk varies along the mesh (plastic elements near an impact
 // cost several times the elastic ones; meshes are often numbered layer by layer), so equal static
-// shares leave one thread idle. Chunks are handed out dynamically; each chunk's results and its
-// partial sums depend only on the chunk, so the bits do not depend on who ran it.
+// shares leave one thread idle. Chunks are handed out dynamically, `grain` (element_grain) at a
+// time; each chunk's results and its partial sums depend only on the chunk, so the bits do not
+// depend on who ran it.
 #define R3D_OMP_FOR_DYNAMIC_IF_GO_PARALLEL                                                         \
-    _Pragma("omp parallel for schedule(dynamic, 4) if (go_parallel)")
+    _Pragma("omp parallel for schedule(dynamic, grain) if (go_parallel)")
 #else
 #define R3D_OMP_FOR_IF_GO_PARALLEL
 #define R3D_OMP_FOR_DYNAMIC_IF_GO_PARALLEL
@@ -40,7 +41,19 @@ constexpr std::int64_t kPack = 9;        ///< doubles per node in node_pack_ (x,
 // builds) a barrier waits for a descheduled thread: a 3840-tet beam test ran 50x slower with 2
 // threads than with 1. Loops run in parallel only when each thread gets ~1 ms of work or more.
 constexpr std::int64_t kMinParallelChunks = 128; ///< (8192 elements) below: element pass serial
-constexpr std::int64_t kMinParallelBlocks = 8;   ///< (4096 nodes) below: node pass serial
+
+/// Chunks per hand-out of the element pass: about 32 hand-outs per thread, at least 4 chunks.
+/// Small hand-outs interleave the two threads' element ranges finely, and that costs far more than
+/// the balance they buy: on fom_block (16 875 chunks, 2 threads) 4 chunks per hand-out gave 170 ns
+/// per tet-cycle per core, 64 chunks 150 ns, 256 chunks ~140 ns (benchmarks/RESULTS.md, branch
+/// omp10). Each hand-out streams some 40 element arrays; where two threads' ranges meet, the
+/// lines one thread's prefetchers bring in are the ones the other is writing (not measured
+/// directly). With ~32 hand-outs per thread the last one leaves the other thread idle for at most
+/// ~3 % of the pass.
+std::int64_t element_grain(std::int64_t nchunks, int threads) {
+    return std::max<std::int64_t>(4, nchunks / (32 * std::max(1, threads)));
+}
+constexpr std::int64_t kMinParallelBlocks = 8; ///< (4096 nodes) below: node pass serial
 
 enum BadKind : std::int8_t { kInverted = 1, kNotFinite = 2 };
 
@@ -603,6 +616,7 @@ void Solver::element_pass() {
     const double* pack = node_pack_.data(); // x^{n+1}, v^{n+1/2}, dv (node_pass<true>)
     const auto nchunks = static_cast<std::int64_t>(chunks_.size());
     [[maybe_unused]] const bool go_parallel = nchunks >= kMinParallelChunks;
+    [[maybe_unused]] const std::int64_t grain = element_grain(nchunks, max_threads());
     R3D_OMP_FOR_DYNAMIC_IF_GO_PARALLEL
     for (std::int64_t ci = 0; ci < nchunks; ++ci) {
         const Chunk ch = chunks_[ci];
