@@ -7,7 +7,11 @@
 #include <stdexcept>
 
 namespace r3d::contact {
+
 namespace {
+/// Surface nodes per chunk of the parallel loops (candidate lists, forces); fixed, so that the
+/// chunks and their join order do not depend on the number of threads.
+constexpr std::size_t kNodeChunk = 2048;
 
 std::uint64_t hash_cell(std::int64_t i, std::int64_t j, std::int64_t k) {
     std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
@@ -186,7 +190,6 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
     // (same body without self-contact, or its neighbourhood with it). Chunks of nodes in
     // parallel, each into its own list (cand_offset_[i + 1] = node i's count), then joined in
     // node order: the same lists for any number of threads.
-    constexpr std::size_t kNodeChunk = 2048;
     const std::size_t nch = (ns + kNodeChunk - 1) / kNodeChunk;
     std::vector<std::vector<std::int32_t>> part(nch);
     [[maybe_unused]] const bool go_parallel = nch >= 4;
@@ -266,171 +269,194 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                 normal_[3 * S.node_slot[fn[j]] + c] += nv[c];
     }
 
-    Result res{std::numeric_limits<double>::infinity(), -1};
-    pairs_.clear();
+    // The surface nodes in fixed chunks, in parallel: each chunk's pairs and nearest step go to
+    // its own slot and are joined in chunk order below, which is the serial order (the same pairs
+    // in the same order, the same first minimum), so the bits do not depend on the threads. A
+    // node's rest gap is its own (gap0_[s], ...), written by the one chunk that holds it.
     const double mu = p_.friction;
-    for (std::size_t i = 0; i < ns; ++i) {
-        const auto s = S.nodes[i];
-        const double px = n.x[s], py = n.y[s], pz = n.z[s];
-        double best_d = -std::numeric_limits<double>::infinity();
-        std::int32_t best_f = -1;
-        double best_w[3] = {0, 0, 0}, best_n[3] = {0, 0, 0};
-        for (auto q = cand_offset_[i]; q < cand_offset_[i + 1]; ++q) {
-            const auto fc = cand_[q];
-            const auto* fn = &S.face_nodes[3 * fc];
-            const double x0 = n.x[fn[0]], y0 = n.y[fn[0]], z0 = n.z[fn[0]];
-            const double e1[3] = {n.x[fn[1]] - x0, n.y[fn[1]] - y0, n.z[fn[1]] - z0};
-            const double e2[3] = {n.x[fn[2]] - x0, n.y[fn[2]] - y0, n.z[fn[2]] - z0};
-            double nv[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                            e1[0] * e2[1] - e1[1] * e2[0]};
-            const double len = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
-            if (!(len > 0.0))
+    const std::size_t nch = (ns + kNodeChunk - 1) / kNodeChunk;
+    if (chunk_pairs_.size() < nch)
+        chunk_pairs_.resize(nch);
+    chunk_res_.assign(nch, Result{std::numeric_limits<double>::infinity(), -1});
+    [[maybe_unused]] const bool go_parallel = nch >= 4;
+#ifdef R3D_HAVE_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (go_parallel)
+#endif
+    for (std::size_t ch = 0; ch < nch; ++ch) {
+        auto& pairs = chunk_pairs_[ch];
+        pairs.clear();
+        Result& res = chunk_res_[ch];
+        for (std::size_t i = ch * kNodeChunk; i < std::min(ns, (ch + 1) * kNodeChunk); ++i) {
+            const auto s = S.nodes[i];
+            const double px = n.x[s], py = n.y[s], pz = n.z[s];
+            double best_d = -std::numeric_limits<double>::infinity();
+            std::int32_t best_f = -1;
+            double best_w[3] = {0, 0, 0}, best_n[3] = {0, 0, 0};
+            for (auto q = cand_offset_[i]; q < cand_offset_[i + 1]; ++q) {
+                const auto fc = cand_[q];
+                const auto* fn = &S.face_nodes[3 * fc];
+                const double x0 = n.x[fn[0]], y0 = n.y[fn[0]], z0 = n.z[fn[0]];
+                const double e1[3] = {n.x[fn[1]] - x0, n.y[fn[1]] - y0, n.z[fn[1]] - z0};
+                const double e2[3] = {n.x[fn[2]] - x0, n.y[fn[2]] - y0, n.z[fn[2]] - z0};
+                double nv[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                e1[0] * e2[1] - e1[1] * e2[0]};
+                const double len = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+                if (!(len > 0.0))
+                    continue;
+                for (double& c : nv)
+                    c /= len;
+                // The node must face the face: the angle between -n_s and n_f below ~73 degrees
+                // (cos > 0.3), or a node of a flat that a sliding body's front face passes over
+                // would be caught by that side face and brake the body.
+                const double* nrm = &normal_[3 * i];
+                const double nsl = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+                if (!(nrm[0] * nv[0] + nrm[1] * nv[1] + nrm[2] * nv[2] < -0.3 * nsl))
+                    continue;
+                const double r[3] = {px - x0, py - y0, pz - z0};
+                const double d = r[0] * nv[0] + r[1] * nv[1] + r[2] * nv[2];
+                if (!(d > -face_dmax_[fc]) || !(d < face_dmax_[fc]))
+                    continue;
+                // Barycentric coordinates of the projection (Ericson, Real-Time Collision
+                // Detection, 2005, sec. 3.4).
+                const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+                const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+                const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+                const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
+                const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
+                const double den = d00 * d11 - d01 * d01;
+                const double wv = (d11 * d20 - d01 * d21) / den;
+                const double ww = (d00 * d21 - d01 * d20) / den;
+                const double wu = 1.0 - wv - ww;
+                // Faces are extended by 5 % of their altitudes beyond their edges: a node on the
+                // rim of a pressed face that the lateral (Poisson) strain carries slightly outside
+                // the other body's face must not drop out and back in (a force switched on at depth
+                // d does work that was never stored: a source of energy).
+                constexpr double tol = 0.05;
+                if (wu < -tol || wv < -tol || ww < -tol)
+                    continue;
+                // A near pair (|d| < depth h_f): its stable step counts already, so the step has
+                // dropped before the node arrives (a stiff spring met with the elements' larger
+                // step would throw the node back).
+                {
+                    const double w0 = std::max(wu, 0.0), w1 = std::max(wv, 0.0),
+                                 w2 = std::max(ww, 0.0), ws = w0 + w1 + w2;
+                    const double im =
+                        1.0 / n.mass[s] + (w0 * w0 / n.mass[fn[0]] + w1 * w1 / n.mass[fn[1]] +
+                                           w2 * w2 / n.mass[fn[2]]) /
+                                              (ws * ws);
+                    // Two passes: the node and the face point both push, so the pair is a spring 2k
+                    // between the reduced mass m*: critical step 2 / sqrt(2k / m*).
+                    const double dtc = 2.0 * std::sqrt(0.5 / (im * face_k_[fc]));
+                    if (dtc < res.dt) {
+                        res.dt = dtc;
+                        res.element = S.face_elem[fc];
+                    }
+                }
+                if (!(d < 0.0) || !(d > best_d))
+                    continue;
+                best_d = d;
+                best_f = fc;
+                best_w[0] = std::max(wu, 0.0);
+                best_w[1] = std::max(wv, 0.0);
+                best_w[2] = std::max(ww, 0.0);
+                best_n[0] = nv[0];
+                best_n[1] = nv[1];
+                best_n[2] = nv[2];
+            }
+            if (best_f < 0) {
+                if (advance) {
+                    gap0_[s] = std::numeric_limits<double>::infinity(); // inside no face
+                    gap_face_[s] = -1;
+                }
                 continue;
-            for (double& c : nv)
-                c /= len;
-            // The node must face the face: the angle between -n_s and n_f below ~73 degrees
-            // (cos > 0.3), or a node of a flat that a sliding body's front face passes over would
-            // be caught by that side face and brake the body.
-            const double* nrm = &normal_[3 * i];
-            const double nsl = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-            if (!(nrm[0] * nv[0] + nrm[1] * nv[1] + nrm[2] * nv[2] < -0.3 * nsl))
+            }
+            // Contact onset: the part of the depth that the approach over one step cannot explain
+            // is the rest gap (see rest_gap()): a node that arrives from outside starts at g0 = 0
+            // as ever, one found deep starts with no more stored energy than an arriving one. The
+            // same when the node passes to another face (a face appeared, or the one it was on no
+            // longer holds it, rest_face()): its pushed penetration p = d - g0 may change by no
+            // more than one step's normal approach |v_n| dt (coplanar faces: p as before,
+            // continuous), so a face that finds the node deep does not push it out at once.
+            auto approach = [&] { // relative normal velocity (< 0: approaching) times dt
+                const auto* fb = &S.face_nodes[3 * best_f];
+                const double ws = best_w[0] + best_w[1] + best_w[2];
+                double vn = 0.0;
+                for (int c = 0; c < 3; ++c) {
+                    const double* v = c == 0 ? n.vx : c == 1 ? n.vy : n.vz;
+                    vn += (v[s] -
+                           (best_w[0] * v[fb[0]] + best_w[1] * v[fb[1]] + best_w[2] * v[fb[2]]) /
+                               ws) *
+                          best_n[c];
+                }
+                return vn * dt;
+            };
+            const auto key = face_key_[static_cast<std::size_t>(best_f)];
+            double g0 = gap0_[s];
+            if (!(g0 <= 0.0))
+                g0 = std::min(0.0, best_d + std::fabs(approach()));
+            else if (key != gap_face_[s] && gap_face_[s] != kRestFaceUnknown) {
+                // p = d - g0 as the old rest gap gives it, kept within one step's approach of the
+                // previous p (and p >= d: g0 <= 0).
+                const double a = std::fabs(approach()), p0 = std::min(0.0, gap_depth_[s] - g0);
+                const double p = std::max(best_d, std::clamp(best_d - g0, p0 - a, p0 + a));
+                g0 = best_d - p;
+            }
+            if (advance) {
+                gap0_[s] = g0;
+                gap_face_[s] = key;
+                gap_depth_[s] = best_d;
+            }
+            const double pen = best_d - g0; // < 0: pushed
+            if (!(pen < 0.0)) {
+                if (advance)
+                    gap0_[s] = best_d; // not pushed: the rest gap relaxes to the current depth
                 continue;
-            const double r[3] = {px - x0, py - y0, pz - z0};
-            const double d = r[0] * nv[0] + r[1] * nv[1] + r[2] * nv[2];
-            if (!(d > -face_dmax_[fc]) || !(d < face_dmax_[fc]))
-                continue;
-            // Barycentric coordinates of the projection (Ericson, Real-Time Collision Detection,
-            // 2005, sec. 3.4).
-            const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
-            const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-            const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-            const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
-            const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
-            const double den = d00 * d11 - d01 * d01;
-            const double wv = (d11 * d20 - d01 * d21) / den;
-            const double ww = (d00 * d21 - d01 * d20) / den;
-            const double wu = 1.0 - wv - ww;
-            // Faces are extended by 5 % of their altitudes beyond their edges: a node on the rim of
-            // a pressed face that the lateral (Poisson) strain carries slightly outside the other
-            // body's face must not drop out and back in (a force switched on at depth d does work
-            // that was never stored: a source of energy).
-            constexpr double tol = 0.05;
-            if (wu < -tol || wv < -tol || ww < -tol)
-                continue;
-            // A near pair (|d| < depth h_f): its stable step counts already, so the step has
-            // dropped before the node arrives (a stiff spring met with the elements' larger step
-            // would throw the node back).
-            {
-                const double w0 = std::max(wu, 0.0), w1 = std::max(wv, 0.0), w2 = std::max(ww, 0.0),
-                             ws = w0 + w1 + w2;
-                const double im =
-                    1.0 / n.mass[s] +
-                    (w0 * w0 / n.mass[fn[0]] + w1 * w1 / n.mass[fn[1]] + w2 * w2 / n.mass[fn[2]]) /
-                        (ws * ws);
-                // Two passes: the node and the face point both push, so the pair is a spring 2k
-                // between the reduced mass m*: critical step 2 / sqrt(2k / m*).
-                const double dtc = 2.0 * std::sqrt(0.5 / (im * face_k_[fc]));
-                if (dtc < res.dt) {
-                    res.dt = dtc;
-                    res.element = S.face_elem[fc];
+            }
+            const double wsum = best_w[0] + best_w[1] + best_w[2];
+            for (double& w : best_w)
+                w /= wsum;
+            const auto* fn = &S.face_nodes[3 * best_f];
+            const double k = face_k_[best_f];
+            const double fnorm = -k * pen; // > 0
+            double inv_m = 1.0 / n.mass[s];
+            for (int j = 0; j < 3; ++j)
+                inv_m += best_w[j] * best_w[j] / n.mass[fn[j]];
+            const double mred = 1.0 / inv_m;
+            ContactPair cp{};
+            cp.node = s;
+            cp.face = best_f;
+            cp.gap = best_d;
+            for (int j = 0; j < 3; ++j)
+                cp.w[j] = best_w[j];
+            for (int c = 0; c < 3; ++c)
+                cp.force[c] = fnorm * best_n[c];
+            if (mu > 0.0) {
+                // Relative velocity of the node against the contact point, tangential part.
+                double vr[3] = {n.vx[s], n.vy[s], n.vz[s]};
+                for (int j = 0; j < 3; ++j) {
+                    vr[0] -= best_w[j] * n.vx[fn[j]];
+                    vr[1] -= best_w[j] * n.vy[fn[j]];
+                    vr[2] -= best_w[j] * n.vz[fn[j]];
+                }
+                const double vn = vr[0] * best_n[0] + vr[1] * best_n[1] + vr[2] * best_n[2];
+                const double vt[3] = {vr[0] - vn * best_n[0], vr[1] - vn * best_n[1],
+                                      vr[2] - vn * best_n[2]};
+                const double vtl = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+                if (vtl > 0.0) {
+                    const double ft = std::min(mu * fnorm, mred * vtl / dt);
+                    for (int c = 0; c < 3; ++c)
+                        cp.force[c] -= ft * vt[c] / vtl;
                 }
             }
-            if (!(d < 0.0) || !(d > best_d))
-                continue;
-            best_d = d;
-            best_f = fc;
-            best_w[0] = std::max(wu, 0.0);
-            best_w[1] = std::max(wv, 0.0);
-            best_w[2] = std::max(ww, 0.0);
-            best_n[0] = nv[0];
-            best_n[1] = nv[1];
-            best_n[2] = nv[2];
+            pairs.push_back(cp);
         }
-        if (best_f < 0) {
-            if (advance) {
-                gap0_[s] = std::numeric_limits<double>::infinity(); // inside no face
-                gap_face_[s] = -1;
-            }
-            continue;
-        }
-        // Contact onset: the part of the depth that the approach over one step cannot explain
-        // is the rest gap (see rest_gap()): a node that arrives from outside starts at g0 = 0 as
-        // ever, one found deep starts with no more stored energy than an arriving one. The same
-        // when the node passes to another face (a face appeared, or the one it was on no longer
-        // holds it, rest_face()): its pushed penetration p = d - g0 may change by no more than one
-        // step's normal approach |v_n| dt (coplanar faces: p as before, continuous), so a face
-        // that finds the node deep does not push it out at once.
-        auto approach = [&] { // relative normal velocity (< 0: approaching) times dt
-            const auto* fb = &S.face_nodes[3 * best_f];
-            const double ws = best_w[0] + best_w[1] + best_w[2];
-            double vn = 0.0;
-            for (int c = 0; c < 3; ++c) {
-                const double* v = c == 0 ? n.vx : c == 1 ? n.vy : n.vz;
-                vn += (v[s] -
-                       (best_w[0] * v[fb[0]] + best_w[1] * v[fb[1]] + best_w[2] * v[fb[2]]) / ws) *
-                      best_n[c];
-            }
-            return vn * dt;
-        };
-        const auto key = face_key_[static_cast<std::size_t>(best_f)];
-        double g0 = gap0_[s];
-        if (!(g0 <= 0.0))
-            g0 = std::min(0.0, best_d + std::fabs(approach()));
-        else if (key != gap_face_[s] && gap_face_[s] != kRestFaceUnknown) {
-            // p = d - g0 as the old rest gap gives it, kept within one step's approach of the
-            // previous p (and p >= d: g0 <= 0).
-            const double a = std::fabs(approach()), p0 = std::min(0.0, gap_depth_[s] - g0);
-            const double p = std::max(best_d, std::clamp(best_d - g0, p0 - a, p0 + a));
-            g0 = best_d - p;
-        }
-        if (advance) {
-            gap0_[s] = g0;
-            gap_face_[s] = key;
-            gap_depth_[s] = best_d;
-        }
-        const double pen = best_d - g0; // < 0: pushed
-        if (!(pen < 0.0)) {
-            if (advance)
-                gap0_[s] = best_d; // not pushed: the rest gap relaxes to the current depth
-            continue;
-        }
-        const double wsum = best_w[0] + best_w[1] + best_w[2];
-        for (double& w : best_w)
-            w /= wsum;
-        const auto* fn = &S.face_nodes[3 * best_f];
-        const double k = face_k_[best_f];
-        const double fnorm = -k * pen; // > 0
-        double inv_m = 1.0 / n.mass[s];
-        for (int j = 0; j < 3; ++j)
-            inv_m += best_w[j] * best_w[j] / n.mass[fn[j]];
-        const double mred = 1.0 / inv_m;
-        ContactPair cp{};
-        cp.node = s;
-        cp.face = best_f;
-        cp.gap = best_d;
-        for (int j = 0; j < 3; ++j)
-            cp.w[j] = best_w[j];
-        for (int c = 0; c < 3; ++c)
-            cp.force[c] = fnorm * best_n[c];
-        if (mu > 0.0) {
-            // Relative velocity of the node against the contact point, tangential part.
-            double vr[3] = {n.vx[s], n.vy[s], n.vz[s]};
-            for (int j = 0; j < 3; ++j) {
-                vr[0] -= best_w[j] * n.vx[fn[j]];
-                vr[1] -= best_w[j] * n.vy[fn[j]];
-                vr[2] -= best_w[j] * n.vz[fn[j]];
-            }
-            const double vn = vr[0] * best_n[0] + vr[1] * best_n[1] + vr[2] * best_n[2];
-            const double vt[3] = {vr[0] - vn * best_n[0], vr[1] - vn * best_n[1],
-                                  vr[2] - vn * best_n[2]};
-            const double vtl = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-            if (vtl > 0.0) {
-                const double ft = std::min(mu * fnorm, mred * vtl / dt);
-                for (int c = 0; c < 3; ++c)
-                    cp.force[c] -= ft * vt[c] / vtl;
-            }
-        }
-        pairs_.push_back(cp);
+    }
+    Result res{std::numeric_limits<double>::infinity(), -1};
+    pairs_.clear();
+    for (std::size_t ch = 0; ch < nch; ++ch) {
+        if (chunk_res_[ch].dt < res.dt)
+            res = chunk_res_[ch];
+        pairs_.insert(pairs_.end(), chunk_pairs_[ch].begin(), chunk_pairs_[ch].end());
     }
     // Master reactions in increasing slave order, then node force = slave + master.
     std::fill(master_.begin(), master_.end(), 0.0);

@@ -162,6 +162,55 @@ TEST(PenaltyContact, OneAndTwoThreadsAreBitwiseIdentical) {
     EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), a.v.size() * sizeof(double)), 0);
 }
 
+// The contact pass runs its surface nodes in chunks of 2048 in parallel from 4 chunks on; the bars
+// above have far fewer. Two 4 x 4 x 0.2 mm plates of 48 x 48 x 2 cells (9 988 surface nodes, 5
+// chunks), the upper one offset by 0.5 mm and closing a 10 um gap at 40 m/s, pressed together
+// for 30 ns (the plates meet at 0.25 us): 1 and 2 threads give the same bits.
+TEST(PenaltyContact, ParallelChunksOfALargeSurfaceAreBitwiseTheSerialOnes) {
+    auto model = [] {
+        time::Model m;
+        m.materials.push_back(test::elastic_al());
+        m.contact.enabled = true;
+        auto lower = mesh::make_box({.size = {0.004, 0.004, 0.0002}, .cells = {48, 48, 2}});
+        const auto upper = mesh::make_box({.origin = {0.0005, 0.0, 0.00021},
+                                           .size = {0.004, 0.004, 0.0002},
+                                           .cells = {48, 48, 2}});
+        m.add_body("lower", lower, 0, {0, 0, 20.0});
+        m.add_body("upper", upper, 0, {0, 0, -20.0});
+        return m;
+    };
+    struct Out {
+        std::vector<double> x, v;
+        std::size_t pairs = 0, surface_nodes = 0;
+    };
+    auto run = [&](int threads) {
+        const int before = time::max_threads();
+        time::set_threads(threads);
+        time::Solver s(model());
+        while (s.time() < 0.28e-6)
+            s.step();
+        time::set_threads(before);
+        Out o;
+        const auto& N = s.nodes();
+        for (std::size_t a = 0; a < N.x.size(); ++a) {
+            o.x.insert(o.x.end(), {N.x[a], N.y[a], N.z[a]});
+            o.v.insert(o.v.end(), {N.vx[a], N.vy[a], N.vz[a]});
+        }
+        o.pairs = s.contact()->pairs().size();
+        o.surface_nodes = s.contact()->surface().nodes.size();
+        return o;
+    };
+    const auto a = run(1), b = run(2);
+    std::printf("[ measured ] %zu surface nodes, %zu contact pairs at 0.28 us\n", a.surface_nodes,
+                a.pairs);
+    ASSERT_GE(a.surface_nodes, 4u * 2048u); // the parallel path is taken
+    EXPECT_GT(a.pairs, 1000u);              // and the plates are in contact
+    EXPECT_EQ(a.pairs, b.pairs);
+    ASSERT_EQ(a.x.size(), b.x.size());
+    EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), a.v.size() * sizeof(double)), 0);
+}
+
 namespace {
 
 /// Two 2 x 2 x 1 mm blocks of one body (one mesh, no shared node), the upper one falling onto

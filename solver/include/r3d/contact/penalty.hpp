@@ -162,7 +162,9 @@ private:
     std::vector<std::int32_t> entry_face_, bucket_offset_, bucket_face_;
     // Per-evaluation scratch.
     std::vector<ContactPair> pairs_;
-    std::vector<double> master_; ///< 3 per surface node: reactions as master
+    std::vector<std::vector<ContactPair>> chunk_pairs_; ///< compute(): each node chunk's pairs
+    std::vector<Result> chunk_res_;                     ///< compute(): each node chunk's step
+    std::vector<double> master_;                        ///< 3 per surface node: reactions as master
     std::vector<double> normal_; ///< 3 per surface node: area-weighted normal (not unit)
 };
 
