@@ -13,6 +13,23 @@ namespace {
 /// chunks and their join order do not depend on the number of threads.
 constexpr std::size_t kNodeChunk = 2048;
 
+std::size_t node_chunks(std::size_t ns) {
+    return (ns + kNodeChunk - 1) / kNodeChunk;
+}
+
+/// body(c, i0, i1) for each chunk c = [i0, i1) of the ns surface nodes, in parallel from 4
+/// chunks on (each chunk writes only its own slots, so the order the chunks run in is free).
+template <class Body>
+void for_node_chunks(std::size_t ns, Body&& body) {
+    const std::size_t nch = node_chunks(ns);
+    [[maybe_unused]] const bool go_parallel = nch >= 4;
+#ifdef R3D_HAVE_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (go_parallel)
+#endif
+    for (std::size_t c = 0; c < nch; ++c)
+        body(c, c * kNodeChunk, std::min(ns, (c + 1) * kNodeChunk));
+}
+
 std::uint64_t hash_cell(std::int64_t i, std::int64_t j, std::int64_t k) {
     std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
                       static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full ^
@@ -190,15 +207,11 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
     // (same body without self-contact, or its neighbourhood with it). Chunks of nodes in
     // parallel, each into its own list (cand_offset_[i + 1] = node i's count), then joined in
     // node order: the same lists for any number of threads.
-    const std::size_t nch = (ns + kNodeChunk - 1) / kNodeChunk;
+    const std::size_t nch = node_chunks(ns);
     std::vector<std::vector<std::int32_t>> part(nch);
-    [[maybe_unused]] const bool go_parallel = nch >= 4;
-#ifdef R3D_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (go_parallel)
-#endif
-    for (std::size_t c = 0; c < nch; ++c) {
+    for_node_chunks(ns, [&](std::size_t c, std::size_t i0, std::size_t i1) {
         auto& out = part[c];
-        for (std::size_t i = c * kNodeChunk; i < std::min(ns, (c + 1) * kNodeChunk); ++i) {
+        for (std::size_t i = i0; i < i1; ++i) {
             const auto a = S.nodes[i];
             const double px = n.x[a], py = n.y[a], pz = n.z[a];
             const auto bucket = static_cast<std::size_t>(
@@ -225,7 +238,7 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
             }
             cand_offset_[i + 1] = static_cast<std::int32_t>(out.size() - before);
         }
-    }
+    });
     for (std::size_t i = 0; i < ns; ++i)
         cand_offset_[i + 1] += cand_offset_[i];
     cand_.resize(static_cast<std::size_t>(cand_offset_[ns]));
@@ -274,19 +287,15 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
     // in the same order, the same first minimum), so the bits do not depend on the threads. A
     // node's rest gap is its own (gap0_[s], ...), written by the one chunk that holds it.
     const double mu = p_.friction;
-    const std::size_t nch = (ns + kNodeChunk - 1) / kNodeChunk;
+    const std::size_t nch = node_chunks(ns);
     if (chunk_pairs_.size() < nch)
         chunk_pairs_.resize(nch);
     chunk_res_.assign(nch, Result{std::numeric_limits<double>::infinity(), -1});
-    [[maybe_unused]] const bool go_parallel = nch >= 4;
-#ifdef R3D_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (go_parallel)
-#endif
-    for (std::size_t ch = 0; ch < nch; ++ch) {
+    for_node_chunks(ns, [&](std::size_t ch, std::size_t i0, std::size_t i1) {
         auto& pairs = chunk_pairs_[ch];
         pairs.clear();
         Result& res = chunk_res_[ch];
-        for (std::size_t i = ch * kNodeChunk; i < std::min(ns, (ch + 1) * kNodeChunk); ++i) {
+        for (std::size_t i = i0; i < i1; ++i) {
             const auto s = S.nodes[i];
             const double px = n.x[s], py = n.y[s], pz = n.z[s];
             double best_d = -std::numeric_limits<double>::infinity();
@@ -450,7 +459,7 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
             }
             pairs.push_back(cp);
         }
-    }
+    });
     Result res{std::numeric_limits<double>::infinity(), -1};
     pairs_.clear();
     for (std::size_t ch = 0; ch < nch; ++ch) {
