@@ -41,6 +41,7 @@ constexpr std::int64_t kPack = 9;        ///< doubles per node in node_pack_ (x,
 // builds) a barrier waits for a descheduled thread: a 3840-tet beam test ran 50x slower with 2
 // threads than with 1. Loops run in parallel only when each thread gets ~1 ms of work or more.
 constexpr std::int64_t kMinParallelChunks = 128; ///< (8192 elements) below: element pass serial
+constexpr std::int64_t kMinParallelBlocks = 8;   ///< (4096 nodes) below: node pass serial
 
 /// Chunks per hand-out of the element pass: about 32 hand-outs per thread, at least 4 chunks.
 /// Small hand-outs interleave the two threads' element ranges finely, and that costs far more than
@@ -53,7 +54,6 @@ constexpr std::int64_t kMinParallelChunks = 128; ///< (8192 elements) below: ele
 std::int64_t element_grain(std::int64_t nchunks, int threads) {
     return std::max<std::int64_t>(4, nchunks / (32 * std::max(1, threads)));
 }
-constexpr std::int64_t kMinParallelBlocks = 8; ///< (4096 nodes) below: node pass serial
 
 enum BadKind : std::int8_t { kInverted = 1, kNotFinite = 2 };
 

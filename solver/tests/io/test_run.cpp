@@ -9,6 +9,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -185,8 +186,9 @@ TEST(Run, RestartedContactRunIsBitwiseIdentical) {
 // A checkpoint written before the penalty contact kept each rest gap's face (no
 // nodes/contact_rest_face, nodes/contact_rest_depth) still restarts (with a warning): each node in
 // contact keeps its rest gap on the first face found, as the rule before did. Here no node changes
-// face after cycle 10, so the run ends as the uninterrupted one (kinetic energy to 1e-12; with the
-// faces unknown treated as a change of face from zero penetration it was 6.2 % low).
+// face after cycle 10, so the run ends as the uninterrupted one (the same kinetic energy to the
+// bit on 2026-12-14, asserted to 1e-9; with the faces unknown treated as a change of face from
+// zero penetration it was 6.2 % low).
 TEST(Run, CheckpointWithoutTheRestFacesResumesTheContacts) {
     const auto scene = r3d::testing::source_path("solver/tests/scenes/contact_blocks.yaml");
     // Stopped at cycle 10, with 18 contact pairs active.
@@ -205,9 +207,11 @@ TEST(Run, CheckpointWithoutTheRestFacesResumesTheContacts) {
     const auto sum_re = r3d::io::run_scene(re);
     EXPECT_EQ(sum_re.cycles + 10, sum_full.cycles);
     EXPECT_LT(std::fabs(sum_re.final_energies.total_error_rel), 1e-10);
-    EXPECT_TRUE(r3d::testing::Close(sum_re.final_energies.kinetic, sum_full.final_energies.kinetic,
-                                    {.rel = 1e-3}))
-        << sum_re.final_energies.kinetic << " vs " << sum_full.final_energies.kinetic;
+    const double k_re = sum_re.final_energies.kinetic, k_full = sum_full.final_energies.kinetic;
+    std::printf("[ measured ] kinetic energy at the end: restarted %.17g, uninterrupted %.17g J "
+                "(relative difference %.2e)\n",
+                k_re, k_full, std::fabs(k_re / k_full - 1.0));
+    EXPECT_TRUE(r3d::testing::Close(k_re, k_full, {.rel = 1e-9})) << k_re << " vs " << k_full;
 }
 
 // The same with the nodal-pressure tetrahedron (its averaged volumes are part of the checkpoint).
