@@ -64,6 +64,61 @@ namespace {
     s[2] -= drift;
 }
 
+/// jaumann_trial for n elements (the rows of D, W and s from one element on), stored in place,
+/// with sigma_eq^2 = 3/2 s:s of each trial in eq2. No branches and no aliasing (`__restrict`), so
+/// the compiler vectorises it (8 elements per instruction with AVX-512): the scalar form was most
+/// of the Johnson-Cook pass's first loop. Without jaumann_trial's shortcut for W = 0: there Q = I
+/// exactly (f = 2, a = 0), so Q s Q^T = s to the bit and the results are the same.
+[[gnu::noinline]] void jaumann_trial_block(std::size_t n, double G, double dt,
+                                           const double* __restrict d0, const double* __restrict d1,
+                                           const double* __restrict d2, const double* __restrict d3,
+                                           const double* __restrict d4, const double* __restrict d5,
+                                           const double* __restrict w0, const double* __restrict w1,
+                                           const double* __restrict w2, double* __restrict s0,
+                                           double* __restrict s1, double* __restrict s2,
+                                           double* __restrict s3, double* __restrict s4,
+                                           double* __restrict s5, double* __restrict eq2) {
+    const double h = 0.5 * dt, g2 = dt * 2.0 * G;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double tr3 = (d0[i] + d1[i] + d2[i]) * (1.0 / 3.0);
+        const double sxx = s0[i], syy = s1[i], szz = s2[i], sxy = s3[i], syz = s4[i], szx = s5[i];
+        const double wxy = h * w0[i], wyz = h * w1[i], wzx = h * w2[i];
+        // Q = (1 - f |a|^2) I + f (A + a a^T), a = (-wyz, -wzx, -wxy), as in jaumann_trial.
+        const double ax = -wyz, ay = -wzx, az = -wxy;
+        const double a2 = wxy * wxy + wyz * wyz + wzx * wzx;
+        const double f = 2.0 / (1.0 + a2);
+        const double dg = 1.0 - f * a2;
+        const double q00 = dg + f * (0.0 + ax * ax), q11 = dg + f * (0.0 + ay * ay),
+                     q22 = dg + f * (0.0 + az * az);
+        const double q01 = f * (wxy + ax * ay), q02 = f * (-wzx + ax * az);
+        const double q10 = f * (-wxy + ay * ax), q12 = f * (wyz + ay * az);
+        const double q20 = f * (wzx + az * ax), q21 = f * (-wyz + az * ay);
+        // QS = Q S (S symmetric: rows (sxx sxy szx), (sxy syy syz), (szx syz szz)).
+        const double p00 = q00 * sxx + q01 * sxy + q02 * szx;
+        const double p01 = q00 * sxy + q01 * syy + q02 * syz;
+        const double p02 = q00 * szx + q01 * syz + q02 * szz;
+        const double p10 = q10 * sxx + q11 * sxy + q12 * szx;
+        const double p11 = q10 * sxy + q11 * syy + q12 * syz;
+        const double p12 = q10 * szx + q11 * syz + q12 * szz;
+        const double p20 = q20 * sxx + q21 * sxy + q22 * szx;
+        const double p21 = q20 * sxy + q21 * syy + q22 * syz;
+        const double p22 = q20 * szx + q21 * syz + q22 * szz;
+        // (Q S Q^T)_rc = QS_r . Q_c, the six of jaumann_trial.
+        double t0 = p00 * q00 + p01 * q01 + p02 * q02 + g2 * (d0[i] - tr3);
+        double t1 = p10 * q10 + p11 * q11 + p12 * q12 + g2 * (d1[i] - tr3);
+        double t2 = p20 * q20 + p21 * q21 + p22 * q22 + g2 * (d2[i] - tr3);
+        const double t3 = p00 * q10 + p01 * q11 + p02 * q12 + g2 * d3[i];
+        const double t4 = p10 * q20 + p11 * q21 + p12 * q22 + g2 * d4[i];
+        const double t5 = p20 * q00 + p21 * q01 + p22 * q02 + g2 * d5[i];
+        const double drift = (t0 + t1 + t2) * (1.0 / 3.0);
+        t0 -= drift;
+        t1 -= drift;
+        t2 -= drift;
+        s0[i] = t0, s1[i] = t1, s2[i] = t2, s3[i] = t3, s4[i] = t4, s5[i] = t5;
+        eq2[i] = 1.5 * (t0 * t0 + t1 * t1 + t2 * t2 + 2.0 * (t3 * t3 + t4 * t4 + t5 * t5));
+    }
+}
+
 /// Elements per block of JohnsonCookStrength::update_block (its scratch is on the stack).
 constexpr std::size_t kJcBlock = 64;
 
@@ -193,12 +248,13 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     double qa_x[kJcBlock] = {}, qa_y[kJcBlock], qb_x[kJcBlock] = {},
            qb_y[kJcBlock]; // {}: GCC's -Wmaybe-uninitialized
     std::size_t qa_i[kJcBlock], qb_i[kJcBlock], na = 0, nb = 0;
+    // sigma_eq^2 of the trials: the root only for a return.
+    jaumann_trial_block(i1 - i0, G, dt, b.D[0] + i0, b.D[1] + i0, b.D[2] + i0, b.D[3] + i0,
+                        b.D[4] + i0, b.D[5] + i0, b.W[0] + i0, b.W[1] + i0, b.W[2] + i0,
+                        b.s[0] + i0, b.s[1] + i0, b.s[2] + i0, b.s[3] + i0, b.s[4] + i0,
+                        b.s[5] + i0, eq2);
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = i - i0;
-        double s[6];
-        jaumann_trial(b, i, G, dt, s);
-        store(b, i, s);
-        eq2[j] = 1.5 * ddot6(s, s); // sigma_eq^2: the root only for a return
         const double ep = b.eps_p[i];
         pw0[j] = 0.0;
         if (ep > 0.0) {

@@ -58,15 +58,15 @@ std::int64_t element_grain(std::int64_t nchunks, int threads) {
 enum BadKind : std::int8_t { kInverted = 1, kNotFinite = 2 };
 
 /// (4)-(5) for the n <= kChunk elements of a chunk, on structure-of-arrays scratch (row k of an
-/// array at [k * kChunk + i]): from the corners' x^{n+1} (cx: x, y, z of corners 0..3), x^{n+1/2}
-/// (cm) and v^{n+1/2} (cv), the strain rate D (6 rows) and spin W (3) at the midpoint
+/// array at [k * kChunk + i]): from the corners' x^{n+1} (cx: x, y, z of corners 0..3) and
+/// v^{n+1/2} (cv), hence x^{n+1/2}, the strain rate D (6 rows) and spin W (3) at the midpoint
 /// configuration, the new configuration's cofactors C_a (12 rows), its volume and smallest
 /// altitude, and the midpoint volume. No branches, no calls and no aliasing (`__restrict`): the
 /// compiler vectorises the loop (8 elements per instruction with AVX-512; with -fno-math-errno,
 /// so that the roots need no errno path), which takes the roots and divisions of 1/6V and of the
 /// altitude off the element pass's latency chains. A converted or inverted element's lanes are
 /// computed like the others and overwritten by the caller.
-void chunk_geometry(std::int32_t n, const double* __restrict cx, const double* __restrict cm,
+void chunk_geometry(std::int32_t n, double half_dt, const double* __restrict cx,
                     const double* __restrict cv, double* __restrict D, double* __restrict W,
                     double* __restrict cof, double* __restrict v_new, double* __restrict v_mid,
                     double* __restrict h) {
@@ -76,12 +76,13 @@ void chunk_geometry(std::int32_t n, const double* __restrict cx, const double* _
             x[a] = cx[(3 * a) * kChunk + i];
             y[a] = cx[(3 * a + 1) * kChunk + i];
             z[a] = cx[(3 * a + 2) * kChunk + i];
-            xm[a] = cm[(3 * a) * kChunk + i];
-            ym[a] = cm[(3 * a + 1) * kChunk + i];
-            zm[a] = cm[(3 * a + 2) * kChunk + i];
             vx[a] = cv[(3 * a) * kChunk + i];
             vy[a] = cv[(3 * a + 1) * kChunk + i];
             vz[a] = cv[(3 * a + 2) * kChunk + i];
+            // Midpoint configuration x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2}.
+            xm[a] = x[a] - half_dt * vx[a];
+            ym[a] = y[a] - half_dt * vy[a];
+            zm[a] = z[a] - half_dt * vz[a];
         }
         const auto gm = physics::tet_geometry(xm, ym, zm);
         double L[3][3], d[6], w[3];
@@ -639,8 +640,7 @@ void Solver::element_pass() {
         // (4)-(5) in three loops: the corners' gather (indirect loads, and the compatible work
         // of f^n), the geometry and kinematics of the whole chunk (chunk_geometry, vectorised),
         // then per element the rare cases (converted, inverted) and the rest.
-        double cx_n1[12][kChunk], cx_mid[12][kChunk],
-            cv_mid[12][kChunk]; // x^{n+1}, x^{n+1/2}, v^{n+1/2}
+        double cx_n1[12][kChunk], cv_mid[12][kChunk]; // x^{n+1}, v^{n+1/2}
         double vmid_g[kChunk], vnew_g[kChunk];
         for (std::int32_t i = 0; i < n; ++i) {
             const std::int64_t e = ch.begin + i;
@@ -652,8 +652,6 @@ void Solver::element_pass() {
                 for (int k = 0; k < 3; ++k) {
                     cx_n1[3 * a + k][i] = p[k];
                     cv_mid[3 * a + k][i] = p[3 + k];
-                    // Midpoint configuration x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2}.
-                    cx_mid[3 * a + k][i] = p[k] - 0.5 * dt * p[3 + k];
                 }
                 // Compatible work of f^n over [n-1/2, n+1/2] (see solver.hpp).
                 wc -= fo[3 * a] * (p[3] - 0.5 * p[6]) + fo[3 * a + 1] * (p[4] - 0.5 * p[7]) +
@@ -661,7 +659,7 @@ void Solver::element_pass() {
             }
             Wc[i] = wc * dt_avg;
         }
-        chunk_geometry(n, cx_n1[0], cx_mid[0], cv_mid[0], D[0], W[0], cof[0], vnew_g, vmid_g, h);
+        chunk_geometry(n, 0.5 * dt, cx_n1[0], cv_mid[0], D[0], W[0], cof[0], vnew_g, vmid_g, h);
         for (std::int32_t i = 0; i < n; ++i) {
             const std::int64_t e = ch.begin + i;
             ep_old[i] = E.eps_p[e];
