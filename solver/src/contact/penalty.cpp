@@ -145,8 +145,15 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
         vmax2 = std::max(vmax2, n.vx[a] * n.vx[a] + n.vy[a] * n.vy[a] + n.vz[a] * n.vz[a]);
     }
     margin_ = std::max(0.25 * hmin_, 30.0 * std::sqrt(vmax2) * dt);
-    // Inflated face boxes; the cell is the largest box extent, so a box spans <= 2 cells per axis.
+    // Inflated face boxes on a grid whose cell is the 90th percentile of the boxes' largest
+    // extents (kCellQuantile). It was the largest extent, so that a box spans <= 2 cells per axis;
+    // but one large box (a distorted element's face, a deep face) then sets the cell of the whole
+    // surface, and every node scans a crowded bucket. A box now spans up to (E / cell + 1)^3 cells
+    // (at most 17 per axis: the cell is at least 1/16 of the largest extent). The lists are the
+    // same either way (a face is in every cell its box overlaps, and the box test decides), so the
+    // results are the same bits.
     box_.resize(6 * nf);
+    extent_.resize(nf);
     double cell = 0.0, org[3] = {std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity()};
@@ -159,9 +166,17 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
             const double p0 = c[k][fn[0]], p1 = c[k][fn[1]], p2 = c[k][fn[2]];
             b[k] = std::min({p0, p1, p2}) - infl;
             b[3 + k] = std::max({p0, p1, p2}) + infl;
-            cell = std::max(cell, b[3 + k] - b[k]);
             org[k] = std::min(org[k], b[k]);
         }
+        extent_[f] = std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
+        cell = std::max(cell, extent_[f]);
+    }
+    if (nf > 0) {
+        constexpr double kCellQuantile = 0.9;
+        auto mid = extent_.begin() +
+                   static_cast<std::ptrdiff_t>(kCellQuantile * static_cast<double>(nf - 1));
+        std::nth_element(extent_.begin(), mid, extent_.end());
+        cell = std::max(*mid, cell / 16.0); // a box spans at most 17 cells per axis
     }
     cand_offset_.assign(ns + 1, 0);
     cand_.clear();

@@ -157,7 +157,8 @@ private:
     std::vector<double> gap_depth_;      ///< depth at the last evaluation per node
     std::int64_t rebuilds_ = 0;
     // Spatial hash scratch (kept between rebuilds: no allocation once sized).
-    std::vector<double> box_; ///< 6 per face: inflated lo, hi
+    std::vector<double> box_;    ///< 6 per face: inflated lo, hi
+    std::vector<double> extent_; ///< per face: the largest extent of its box (scratch)
     std::vector<std::int64_t> entry_cell_;
     std::vector<std::int32_t> entry_face_, bucket_offset_, bucket_face_;
     // Per-evaluation scratch.
