@@ -15,6 +15,46 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def parse_fom(stdout):
+    """The `FOM key=value ...` line of a `reactor3d run` stdout as {key: float} ({} if none)."""
+    fom = {}
+    for line in stdout.splitlines():
+        if line.startswith("FOM "):
+            for kv in line.split()[1:]:
+                k, v = kv.split("=")
+                fom[k] = float(v)
+    return fom
+
+
+def finish_lf_chart(fig, a1, a2, title1, title2, path, fontsize=8):
+    """The common end of the Taylor series' Lf/L0 charts (computed and measured against speed
+    in a1, the relative error in a2): zero line, labels, titles, legends, grid, saved to path."""
+    a2.axhline(0, color="k", lw=0.6)
+    a1.set_xlabel("impact speed (m/s)")
+    a1.set_ylabel("Lf / L0")
+    a1.set_title(title1, fontsize=9)
+    a1.legend(fontsize=fontsize)
+    a2.set_xlabel("impact speed (m/s)")
+    a2.set_ylabel("Lf/L0 relative error (%)")
+    a2.set_title(title2, fontsize=9)
+    a2.legend(fontsize=fontsize)
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def mesh_taylor_bar(ctx, L0, R0, target_tets, gap):
+    """Meshes the Taylor bar (a cylinder of length L0 and radius R0, its impact face gap above the
+    wall; `cases/taylor_cu/shape.yaml.in`) into RUN_DIR/bar.msh; returns (cpu_s, wall_s)."""
+    shape = ctx.write_scene(ROOT / "verification" / "cases" / "taylor_cu" / "shape.yaml.in",
+                            name="shape.yaml", diameter=f"{2 * R0:g}", length=f"{L0:g}",
+                            gap=f"{gap:g}", top=f"{gap + L0:.17g}", radius=f"{R0:.17g}",
+                            target_tets=target_tets)
+    _, cpu, wall = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "bar.msh"])
+    return cpu, wall
+
+
 class RunError(RuntimeError):
     """A binary failed (non-zero exit, missing output); the message carries its stderr tail."""
 
@@ -102,15 +142,9 @@ class Context:
         out = self.run_dir / "out"
         stdout, cpu, wall = self.call(["reactor3d", "run", scene, "-o", out, "--threads",
                                        self.threads], stdout_file=self.run_dir / "stdout.txt")
-        fom = {}
-        for line in stdout.splitlines():
-            if line.startswith("FOM "):
-                for kv in line.split()[1:]:
-                    k, v = kv.split("=")
-                    fom[k] = float(v)
         if not (out / "results.h5").exists():
             raise RunError(f"{out / 'results.h5'} was not written")
-        return out, cpu, wall, fom
+        return out, cpu, wall, parse_fom(stdout)
 
 
 def read_frames(h5path):

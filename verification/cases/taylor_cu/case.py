@@ -38,10 +38,7 @@ def reference(velocity):
 def run(ctx, p):
     ref = reference(p["velocity"])
     L0, R0 = ref["L0_mm"] * 1e-3, ref["D0_mm"] * 0.5e-3
-    shape = ctx.write_scene(HERE / "shape.yaml.in", name="shape.yaml", diameter=f"{2 * R0:g}",
-                            length=f"{L0:g}", gap=f"{GAP:g}", top=f"{GAP + L0:.17g}",
-                            radius=f"{R0:.17g}", target_tets=p["tets"])
-    _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "bar.msh"])
+    cpu_mesh, wall_mesh = r3dverif.mesh_taylor_bar(ctx, L0, R0, p["tets"], GAP)
     scene = ctx.write_scene(HERE / "scene.yaml.in", velocity=f"{p['velocity']:g}",
                             T0=f"{ref['T0_K']:g}", end_time=f"{END_TIME:g}",
                             formulation=p["formulation"])

@@ -3,13 +3,12 @@ Lf/L0 of ten bars (135-213 m/s, T0 = 295, 713-743 and 1230-1235 K), computed wit
 case's scene (Johnson-Cook OFHC Cu, rigid frictionless wall, locking-free tets) at each bar's
 initial temperature. See README.md."""
 import csv
-import math
 from pathlib import Path
 
 import r3dverif
 
 HERE = Path(__file__).resolve().parent
-TEMPLATES = HERE.parent / "taylor_cu"  # scene.yaml.in and shape.yaml.in are taylor_cu's
+TEMPLATES = HERE.parent / "taylor_cu"  # scene.yaml.in is taylor_cu's
 REFERENCE = r3dverif.ROOT / "data/reference/taylor/cu_gust_1982.csv"
 GAP = 1.0e-6  # m between the impact face and the wall at t = 0
 # s per temperature group: the room and warm bars are at rest by 100 us (kinetic energy < 1 % of
@@ -72,10 +71,7 @@ def run(ctx, p):
     ref = reference(p["T0"], p["velocity"])
     L0, R0 = ref["L0_mm"] * 1e-3, ref["D0_mm"] * 0.5e-3
     t_end = end_time(p)
-    shape = ctx.write_scene(TEMPLATES / "shape.yaml.in", name="shape.yaml",
-                            diameter=f"{2 * R0:g}", length=f"{L0:g}", gap=f"{GAP:g}",
-                            top=f"{GAP + L0:.17g}", radius=f"{R0:.17g}", target_tets=p["tets"])
-    _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "bar.msh"])
+    cpu_mesh, wall_mesh = r3dverif.mesh_taylor_bar(ctx, L0, R0, p["tets"], GAP)
     # The material file's density (8930 kg/m^3) is used: the scene's `file:` material takes
     # rho0 from Cu.yaml (the rows' 8900-8935 are within -0.34 ... +0.06 % of it; README.md).
     scene = ctx.write_scene(TEMPLATES / "scene.yaml.in", velocity=f"{p['velocity']:g}",
@@ -93,12 +89,7 @@ def run(ctx, p):
     if (rc != 0 and blow_up is None) or not (out / "results.h5").exists():
         tail = "\n".join(stderr.strip().splitlines()[-5:])
         raise r3dverif.RunError(f"reactor3d run {scene} exited {rc}: {tail}")
-    fom = {}
-    for line in stdout.splitlines():
-        if line.startswith("FOM "):
-            for kv in line.split()[1:]:
-                k, v = kv.split("=")
-                fom[k] = float(v)
+    fom = r3dverif.parse_fom(stdout)
     m = r3dverif.taylor_measure(out, L0, R0)  # the same extraction as taylor_cu's
     energy = r3dverif.read_energy(out / "energy.jsonl")
     t_stop = energy[-1]["t"]
@@ -165,17 +156,8 @@ def plot(out, records):
     for g, tol in tols.items():
         a2.axhspan(-100 * tol, 100 * tol, color=groups[g][1], alpha=0.1,
                    label=f"{g}: ±{100 * tol:g} %")
-    a2.axhline(0, color="k", lw=0.6)
-    a1.set_xlabel("impact speed (m/s)")
-    a1.set_ylabel("Lf / L0")
-    a1.set_title("Gust 1982 Cu bars (6 x 30 mm): JC OFHC Cu, frictionless wall", fontsize=9)
-    a1.legend(fontsize=7)
-    a2.set_xlabel("impact speed (m/s)")
-    a2.set_ylabel("Lf/L0 relative error (%)")
-    a2.set_title("computed − measured, relative (open: not at rest)", fontsize=9)
-    a2.legend(fontsize=7)
-    for a in (a1, a2):
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(Path(out) / "taylor_gust_lf.png", dpi=110)
+    r3dverif.finish_lf_chart(fig, a1, a2,
+                             "Gust 1982 Cu bars (6 x 30 mm): JC OFHC Cu, frictionless wall",
+                             "computed − measured, relative (open: not at rest)",
+                             Path(out) / "taylor_gust_lf.png", fontsize=7)
     plt.close(fig)

@@ -10,7 +10,6 @@ import r3dverif
 
 HERE = Path(__file__).resolve().parent
 REFERENCE = r3dverif.ROOT / "data/reference/taylor/cu_bar_227ms_code_benchmark.csv"
-SHAPE = HERE.parent / "taylor_cu" / "shape.yaml.in"
 L0, R0, GAP = 0.0324, 0.0032, 1.0e-6  # m
 
 RUNS = {
@@ -50,10 +49,7 @@ def reference():
 
 def run(ctx, p):
     ref_radius, ref_length = reference()
-    shape = ctx.write_scene(SHAPE, name="shape.yaml", diameter=f"{2 * R0:g}", length=f"{L0:g}",
-                            gap=f"{GAP:g}", top=f"{GAP + L0:.17g}", radius=f"{R0:.17g}",
-                            target_tets=p["tets"])
-    _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "bar.msh"])
+    cpu_mesh, wall_mesh = r3dverif.mesh_taylor_bar(ctx, L0, R0, p["tets"], GAP)
     scene = ctx.write_scene(HERE / "scene.yaml.in", formulation=p["formulation"])
     out, cpu, wall, fom = ctx.solve(scene)
     mesh, frames = r3dverif.read_frames(out / "results.h5")

@@ -7,7 +7,7 @@ from pathlib import Path
 import r3dverif
 
 HERE = Path(__file__).resolve().parent
-TEMPLATES = HERE.parent / "taylor_cu"  # scene.yaml.in and shape.yaml.in are taylor_cu's
+TEMPLATES = HERE.parent / "taylor_cu"  # scene.yaml.in is taylor_cu's
 REFERENCE = r3dverif.ROOT / "data/reference/taylor/cu_wilkins_guinan_1973.csv"
 GAP = 1.0e-6  # m between the impact face and the wall at t = 0
 END_TIME = 1.0e-4  # s; the bar is at rest by then (asserted: final kinetic energy < 1 %)
@@ -37,10 +37,7 @@ def reference(velocity):
 def run(ctx, p):
     ref = reference(p["velocity"])
     L0, R0 = ref["L0_mm"] * 1e-3, ref["D0_mm"] * 0.5e-3
-    shape = ctx.write_scene(TEMPLATES / "shape.yaml.in", name="shape.yaml",
-                            diameter=f"{2 * R0:g}", length=f"{L0:g}", gap=f"{GAP:g}",
-                            top=f"{GAP + L0:.17g}", radius=f"{R0:.17g}", target_tets=p["tets"])
-    _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "bar.msh"])
+    cpu_mesh, wall_mesh = r3dverif.mesh_taylor_bar(ctx, L0, R0, p["tets"], GAP)
     scene = ctx.write_scene(TEMPLATES / "scene.yaml.in", velocity=f"{p['velocity']:g}",
                             T0=f"{ref['T0_K']:g}", end_time=f"{END_TIME:g}",
                             formulation="nodal_pressure")
@@ -83,17 +80,8 @@ def plot(out, records):
     if tol:
         a2.axhspan(-100 * tol, 100 * tol, color="g", alpha=0.15,
                    label=f"tolerance ±{100 * tol:g} %")
-    a2.axhline(0, color="k", lw=0.6)
-    a1.set_xlabel("impact speed (m/s)")
-    a1.set_ylabel("Lf / L0")
-    a1.set_title("Cu Taylor bars: final length (JC OFHC Cu, frictionless wall)", fontsize=9)
-    a1.legend(fontsize=8)
-    a2.set_xlabel("impact speed (m/s)")
-    a2.set_ylabel("Lf/L0 relative error (%)")
-    a2.set_title("computed − measured, relative", fontsize=9)
-    a2.legend(fontsize=8)
-    for a in (a1, a2):
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(Path(out) / "taylor_wilkins_guinan_lf.png", dpi=110)
+    r3dverif.finish_lf_chart(fig, a1, a2,
+                             "Cu Taylor bars: final length (JC OFHC Cu, frictionless wall)",
+                             "computed − measured, relative",
+                             Path(out) / "taylor_wilkins_guinan_lf.png")
     plt.close(fig)
