@@ -15,60 +15,15 @@ namespace {
 /// Equation (7), elastic part, integrated incrementally objectively (Hughes & Winget 1980): the
 /// Jaumann co-rotation over the step is the exact orthogonal map s -> Q s Q^T with
 /// Q = (I - dt/2 W)^{-1} (I + dt/2 W) = I + 2 (A + A^2) / (1 + |a|^2), A = dt/2 W, a its axial
-/// vector; then s_trial = Q s Q^T + dt 2G D'. Q s Q^T = s + dt (W s - s W) + O(dt^2), the Jaumann
-/// rate, but a rigid rotation keeps every invariant of s to round-off.
-[[gnu::always_inline]] inline void jaumann_trial(const DeviatoricBatch& b, std::size_t i, double G,
-                                                 double dt, double s[6]) {
-    const double d[6] = {b.D[0][i], b.D[1][i], b.D[2][i], b.D[3][i], b.D[4][i], b.D[5][i]};
-    const double tr3 = (d[0] + d[1] + d[2]) * (1.0 / 3.0);
-    const double S[3][3] = {{b.s[0][i], b.s[3][i], b.s[5][i]},
-                            {b.s[3][i], b.s[1][i], b.s[4][i]},
-                            {b.s[5][i], b.s[4][i], b.s[2][i]}};
-    // W = [[0, wxy, -wzx], [-wxy, 0, wyz], [wzx, -wyz, 0]] (W_xy = wxy, W_yz = wyz, W_zx = wzx).
-    const double h = 0.5 * dt;
-    const double wxy = h * b.W[0][i], wyz = h * b.W[1][i], wzx = h * b.W[2][i];
-    double rot[6];
-    if (wxy == 0.0 && wyz == 0.0 && wzx == 0.0) {
-        rot[0] = S[0][0], rot[1] = S[1][1], rot[2] = S[2][2];
-        rot[3] = S[0][1], rot[4] = S[1][2], rot[5] = S[2][0];
-    } else {
-        const double A[3][3] = {{0.0, wxy, -wzx}, {-wxy, 0.0, wyz}, {wzx, -wyz, 0.0}};
-        // A x = a x x with a = (-wyz, -wzx, -wxy), so A^2 = a a^T - |a|^2 I.
-        const double av[3] = {-wyz, -wzx, -wxy};
-        const double a2 = wxy * wxy + wyz * wyz + wzx * wzx;
-        const double f = 2.0 / (1.0 + a2);
-        double Q[3][3];
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c)
-                Q[r][c] = (r == c ? 1.0 - f * a2 : 0.0) + f * (A[r][c] + av[r] * av[c]);
-        double QS[3][3];
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c)
-                QS[r][c] = Q[r][0] * S[0][c] + Q[r][1] * S[1][c] + Q[r][2] * S[2][c];
-        auto qsq = [&](int r, int c) {
-            return QS[r][0] * Q[c][0] + QS[r][1] * Q[c][1] + QS[r][2] * Q[c][2];
-        };
-        rot[0] = qsq(0, 0), rot[1] = qsq(1, 1), rot[2] = qsq(2, 2);
-        rot[3] = qsq(0, 1), rot[4] = qsq(1, 2), rot[5] = qsq(2, 0);
-    }
-    s[0] = rot[0] + dt * 2.0 * G * (d[0] - tr3);
-    s[1] = rot[1] + dt * 2.0 * G * (d[1] - tr3);
-    s[2] = rot[2] + dt * 2.0 * G * (d[2] - tr3);
-    s[3] = rot[3] + dt * 2.0 * G * d[3];
-    s[4] = rot[4] + dt * 2.0 * G * d[4];
-    s[5] = rot[5] + dt * 2.0 * G * d[5];
-    // Keep s deviatoric to round-off.
-    const double drift = (s[0] + s[1] + s[2]) * (1.0 / 3.0);
-    s[0] -= drift;
-    s[1] -= drift;
-    s[2] -= drift;
-}
-
-/// jaumann_trial for n elements (the rows of D, W and s from one element on), stored in place,
-/// with sigma_eq^2 = 3/2 s:s of each trial in eq2. No branches and no aliasing (`__restrict`), so
-/// the compiler vectorises it (8 elements per instruction with AVX-512): the scalar form was most
-/// of the Johnson-Cook pass's first loop. Without jaumann_trial's shortcut for W = 0: there Q = I
-/// exactly (f = 2, a = 0), so Q s Q^T = s to the bit and the results are the same.
+/// vector (A x = a x x, so A^2 = a a^T - |a|^2 I); then s_trial = Q s Q^T + dt 2G D', kept
+/// deviatoric to round-off. Q s Q^T = s + dt (W s - s W) + O(dt^2), the Jaumann rate, but a rigid
+/// rotation keeps every invariant of s to round-off. W = [[0, wxy, -wzx], [-wxy, 0, wyz],
+/// [wzx, -wyz, 0]]; for W = 0, Q = I exactly (f = 2, a = 0) and Q s Q^T = s to the bit.
+///
+/// For n elements (the rows of D, W and s from one element on), stored in place, with
+/// sigma_eq^2 = 3/2 s:s of each trial in eq2. No branches and no aliasing (`__restrict` on the
+/// parameters: GCC ignores it on local copies of the batch's row pointers), so the compiler
+/// vectorises it (8 elements per instruction with AVX-512).
 [[gnu::noinline]] void jaumann_trial_block(std::size_t n, double G, double dt,
                                            const double* __restrict d0, const double* __restrict d1,
                                            const double* __restrict d2, const double* __restrict d3,
@@ -122,9 +77,14 @@ namespace {
 /// Elements per block of JohnsonCookStrength::update_block (its scratch is on the stack).
 constexpr std::size_t kJcBlock = 64;
 
-inline void store(const DeviatoricBatch& b, std::size_t i, const double s[6]) {
-    for (int k = 0; k < 6; ++k)
-        b.s[k][i] = s[k];
+/// jaumann_trial_block on elements [i0, i1) of a batch (at most kJcBlock), sigma_eq^2 in
+/// eq2[i - i0].
+void trial_stresses(const DeviatoricBatch& b, std::size_t i0, std::size_t i1, double G, double dt,
+                    double* eq2) {
+    jaumann_trial_block(i1 - i0, G, dt, b.D[0] + i0, b.D[1] + i0, b.D[2] + i0, b.D[3] + i0,
+                        b.D[4] + i0, b.D[5] + i0, b.W[0] + i0, b.W[1] + i0, b.W[2] + i0,
+                        b.s[0] + i0, b.s[1] + i0, b.s[2] + i0, b.s[3] + i0, b.s[4] + i0,
+                        b.s[5] + i0, eq2);
 }
 
 } // namespace
@@ -143,12 +103,11 @@ ElasticStrength::ElasticStrength(double G) : G_(G) {
 }
 
 void ElasticStrength::update(const DeviatoricBatch& b, double dt) const {
-    for (std::size_t i = 0; i < b.n; ++i) {
-        double s[6];
-        jaumann_trial(b, i, G_, dt, s);
-        store(b, i, s);
+    double eq2[kJcBlock];
+    for (std::size_t i0 = 0; i0 < b.n; i0 += kJcBlock)
+        trial_stresses(b, i0, std::min(b.n, i0 + kJcBlock), G_, dt, eq2);
+    for (std::size_t i = 0; i < b.n; ++i)
         b.plastic_work[i] = 0.0;
-    }
 }
 
 PerfectlyPlasticStrength::PerfectlyPlasticStrength(double G, double Y0) : G_(G), Y0_(Y0) {
@@ -158,21 +117,23 @@ PerfectlyPlasticStrength::PerfectlyPlasticStrength(double G, double Y0) : G_(G),
 }
 
 void PerfectlyPlasticStrength::update(const DeviatoricBatch& b, double dt) const {
-    for (std::size_t i = 0; i < b.n; ++i) {
-        double s[6];
-        jaumann_trial(b, i, G_, dt, s);
-        const double eq = von_mises(s);
-        double wp = 0.0;
-        if (eq > Y0_) { // equation (8) violated: radial return
-            const double scale = Y0_ / eq;
-            for (double& sk : s)
-                sk *= scale;
-            const double deps = (eq - Y0_) / (3.0 * G_);
-            b.eps_p[i] += deps;
-            wp = Y0_ * deps;
+    double eq2[kJcBlock];
+    for (std::size_t i0 = 0; i0 < b.n; i0 += kJcBlock) {
+        const std::size_t i1 = std::min(b.n, i0 + kJcBlock);
+        trial_stresses(b, i0, i1, G_, dt, eq2);
+        for (std::size_t i = i0; i < i1; ++i) {
+            const double eq = std::sqrt(eq2[i - i0]);
+            double wp = 0.0;
+            if (eq > Y0_) { // equation (8) violated: radial return
+                const double scale = Y0_ / eq;
+                for (int k = 0; k < 6; ++k)
+                    b.s[k][i] *= scale;
+                const double deps = (eq - Y0_) / (3.0 * G_);
+                b.eps_p[i] += deps;
+                wp = Y0_ * deps;
+            }
+            b.plastic_work[i] = wp;
         }
-        store(b, i, s);
-        b.plastic_work[i] = wp;
     }
 }
 
@@ -249,10 +210,7 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
            qb_y[kJcBlock]; // {}: GCC's -Wmaybe-uninitialized
     std::size_t qa_i[kJcBlock], qb_i[kJcBlock], na = 0, nb = 0;
     // sigma_eq^2 of the trials: the root only for a return.
-    jaumann_trial_block(i1 - i0, G, dt, b.D[0] + i0, b.D[1] + i0, b.D[2] + i0, b.D[3] + i0,
-                        b.D[4] + i0, b.D[5] + i0, b.W[0] + i0, b.W[1] + i0, b.W[2] + i0,
-                        b.s[0] + i0, b.s[1] + i0, b.s[2] + i0, b.s[3] + i0, b.s[4] + i0,
-                        b.s[5] + i0, eq2);
+    trial_stresses(b, i0, i1, G, dt, eq2);
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = i - i0;
         const double ep = b.eps_p[i];
@@ -492,12 +450,14 @@ void JohnsonCookStrength::update_plastic_rate(const DeviatoricBatch& b, double d
     // applies with f' = -3G - theta (h'(e) R + h(e) C / d [x > eps_dot0]).
     const double G = p_.G;
     const double d_ref = p_.eps_dot0 * dt; // below this increment R = 1
+    double eq2[kJcBlock];
     for (std::size_t i = 0; i < b.n; ++i) {
-        double s[6];
-        jaumann_trial(b, i, G, dt, s);
+        if (i % kJcBlock == 0) // the trial stresses of the next block, in place
+            trial_stresses(b, i, std::min(b.n, i + kJcBlock), G, dt, eq2);
+        double s[6] = {b.s[0][i], b.s[1][i], b.s[2][i], b.s[3][i], b.s[4][i], b.s[5][i]};
         const double T = b.temperature[i];
         const double ep = b.eps_p[i];
-        const double eq = von_mises(s);
+        const double eq = std::sqrt(eq2[i % kJcBlock]);
         double wp = 0.0;
         const double Ts = std::clamp((T - p_.Tr) / (p_.Tm - p_.Tr), 0.0, 1.0);
         const double theta = Ts > 0.0 ? 1.0 - std::pow(Ts, p_.m) : 1.0;
@@ -536,7 +496,8 @@ void JohnsonCookStrength::update_plastic_rate(const DeviatoricBatch& b, double d
             b.eps_p[i] = ep + d;
             wp = y * d;
         }
-        store(b, i, s);
+        for (int k = 0; k < 6; ++k)
+            b.s[k][i] = s[k];
         b.plastic_work[i] = wp;
     }
 }
