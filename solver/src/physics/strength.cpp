@@ -38,13 +38,12 @@ namespace {
         const double tr3 = (d0[i] + d1[i] + d2[i]) * (1.0 / 3.0);
         const double sxx = s0[i], syy = s1[i], szz = s2[i], sxy = s3[i], syz = s4[i], szx = s5[i];
         const double wxy = h * w0[i], wyz = h * w1[i], wzx = h * w2[i];
-        // Q = (1 - f |a|^2) I + f (A + a a^T), a = (-wyz, -wzx, -wxy), as in jaumann_trial.
+        // Q = (1 - f |a|^2) I + f (A + a a^T), a = (-wyz, -wzx, -wxy).
         const double ax = -wyz, ay = -wzx, az = -wxy;
         const double a2 = wxy * wxy + wyz * wyz + wzx * wzx;
         const double f = 2.0 / (1.0 + a2);
         const double dg = 1.0 - f * a2;
-        const double q00 = dg + f * (0.0 + ax * ax), q11 = dg + f * (0.0 + ay * ay),
-                     q22 = dg + f * (0.0 + az * az);
+        const double q00 = dg + f * (ax * ax), q11 = dg + f * (ay * ay), q22 = dg + f * (az * az);
         const double q01 = f * (wxy + ax * ay), q02 = f * (-wzx + ax * az);
         const double q10 = f * (-wxy + ay * ax), q12 = f * (wyz + ay * az);
         const double q20 = f * (wzx + az * ax), q21 = f * (-wyz + az * ay);
@@ -58,7 +57,7 @@ namespace {
         const double p20 = q20 * sxx + q21 * sxy + q22 * szx;
         const double p21 = q20 * sxy + q21 * syy + q22 * syz;
         const double p22 = q20 * szx + q21 * syz + q22 * szz;
-        // (Q S Q^T)_rc = QS_r . Q_c, the six of jaumann_trial.
+        // (Q S Q^T)_rc = QS_r . Q_c, plus the elastic increment dt 2G D'.
         double t0 = p00 * q00 + p01 * q01 + p02 * q02 + g2 * (d0[i] - tr3);
         double t1 = p10 * q10 + p11 * q11 + p12 * q12 + g2 * (d1[i] - tr3);
         double t2 = p20 * q20 + p21 * q21 + p22 * q22 + g2 * (d2[i] - tr3);
@@ -74,7 +73,7 @@ namespace {
     }
 }
 
-/// Elements per block of JohnsonCookStrength::update_block (its scratch is on the stack).
+/// Elements per block of the strength updates (their scratch, e.g. sigma_eq^2, is on the stack).
 constexpr std::size_t kJcBlock = 64;
 
 /// jaumann_trial_block on elements [i0, i1) of a batch (at most kJcBlock), sigma_eq^2 in

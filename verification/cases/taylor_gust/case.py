@@ -130,7 +130,7 @@ def plot(out, records):
             continue
         meas = sorted({(float(r["series"].split()[3]), r["reference"]) for r in gr})
         a1.plot([m[0] for m in meas], [m[1] for m in meas], "k*", ms=10, mfc=color,
-                label=f"Gust 1982, {label}" if g == "room" else f"Gust 1982, {label}")
+                label=f"Gust 1982, {label}")
         for i, mesh in enumerate(meshes):
             pts = sorted((float(r["series"].split()[3]), r["value"], r["rel_error"], r["run"])
                          for r in gr if r["run"].endswith("_" + mesh))
