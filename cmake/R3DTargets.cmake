@@ -16,7 +16,11 @@ endif()
 add_library(r3d_native INTERFACE)
 # -fno-math-errno (any build): the solver never reads errno, and a sqrt that may set it is a branch
 # that keeps the compiler from vectorising the element geometry (time/solver.cpp, chunk_geometry).
-target_compile_options(r3d_native INTERFACE -fno-math-errno)
+# -fno-trapping-math (any build): the solver never unmasks floating-point exceptions (no
+# feenableexcept) nor reads their flags, so an operation whose result a branch would discard may run
+# in a vector lane and be selected away; without it GCC keeps the branch, and the loop scalar (the
+# Johnson-Cook returns' starts, physics/strength.cpp). Neither option changes a computed value.
+target_compile_options(r3d_native INTERFACE -fno-math-errno -fno-trapping-math)
 if(R3D_NATIVE)
     target_compile_options(r3d_native INTERFACE -march=native)
 endif()

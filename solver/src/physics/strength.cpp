@@ -259,89 +259,114 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     }
 
     // Pass 2: the yield tests; each return's start d, refined on the Taylor model, queued with
-    // e = eps_p + d for the first pow of its Newton iteration.
+    // e = eps_p + d for the first pow of its Newton iteration. In four loops, so that the
+    // arithmetic runs in vector lanes: (a) the rate-free test of every element, its candidates
+    // compacted; (b) their rate ratios and one batch of logs; (c) the rate test, the returns
+    // compacted; (d) every return's start, branch-free (selects instead of branches: a lane's
+    // Newton iteration on the Taylor model stops changing d where the scalar loop broke off).
+    // Compaction writes every index and advances the count only for a kept one (no branch).
     double r_eq[kJcBlock], r_k[kJcBlock], r_d[kJcBlock], r_e[kJcBlock] = {}, r_pw[kJcBlock];
+    double r_ep[kJcBlock], r_y0[kJcBlock], r_pw0[kJcBlock];
     std::size_t r_i[kJcBlock], nr = 0;
+    // sigma_y = k (A + B eps_p^n), k = rate factor x thermal factor, fixed over the step; the rate
+    // factor from (eps_dot / eps_dot0)^2 = 2/3 D':D' / eps_dot0^2, ln of the ratio as half the ln
+    // of its square (no root); ratios <= 1 (and NaN) get the factor 1, their log of 1 unused.
+    double r2[kJcBlock];
+    const std::size_t nb_ = i1 - i0;
+    const double* const D0 = b.D[0] + i0;
+    const double* const D1 = b.D[1] + i0;
+    const double* const D2 = b.D[2] + i0;
+    const double* const D3 = b.D[3] + i0;
+    const double* const D4 = b.D[4] + i0;
+    const double* const D5 = b.D[5] + i0;
+    for (std::size_t j = 0; j < nb_; ++j) {
+        const double tr3 = (D0[j] + D1[j] + D2[j]) * (1.0 / 3.0);
+        const double dd[6] = {D0[j] - tr3, D1[j] - tr3, D2[j] - tr3, D3[j], D4[j], D5[j]};
+        const double ratio2 = ddot6(dd, dd) * inv_rate2;
+        r2[j] = ratio2 > 1.0 ? ratio2 : 1.0;
+    }
+    double c_r2[kJcBlock] = {}, c_lg[kJcBlock];
+    std::size_t c_i[kJcBlock], nc = 0;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = i - i0;
         b.plastic_work[i] = 0.0;
-        const double ep = b.eps_p[i];
-        const double hard = p_.A + p_.B * pw0[j];
-        const double y_low = thermal[j] * hard;
-        if (rate_ge_1 && eq2[j] <= y_low * y_low)
-            continue; // elastic: the trial stress stands
-        const double eq = std::sqrt(eq2[j]);
-        const double tr3 = (b.D[0][i] + b.D[1][i] + b.D[2][i]) * (1.0 / 3.0);
-        const double dd[6] = {b.D[0][i] - tr3, b.D[1][i] - tr3, b.D[2][i] - tr3,
-                              b.D[3][i],       b.D[4][i],       b.D[5][i]};
-        // sigma_y = k (A + B eps_p^n), k = rate factor x thermal factor, fixed over the step; the
-        // rate factor from (eps_dot / eps_dot0)^2 = 2/3 D':D' / eps_dot0^2, ln of the ratio as
-        // half the ln of its square (no root).
-        const double ratio2 = ddot6(dd, dd) * inv_rate2;
-        const double rate = ratio2 > 1.0 ? 1.0 + 0.5 * p_.C * std::log(ratio2) : 1.0;
+        const double y_low = thermal[j] * (p_.A + p_.B * pw0[j]);
+        c_i[nc] = i;
+        c_r2[nc] = r2[j];
+        nc += !(rate_ge_1 && eq2[j] <= y_low * y_low); // else elastic: the trial stress stands
+    }
+    if (nc > 0)
+        log_batch(c_r2, c_lg, nc);
+    for (std::size_t q = 0; q < nc; ++q) {
+        const std::size_t i = c_i[q], j = i - i0;
+        const double rate = c_r2[q] > 1.0 ? 1.0 + 0.5 * p_.C * c_lg[q] : 1.0;
         const double k = rate * thermal[j];
-        const double y0 = k * hard;
-        if (!(eq > y0))
-            continue;
-        // Solve f(d) = eq - 3G d - k (A + B (ep + d)^n) = 0 on [0, eq/(3G)]: f is decreasing,
-        // f(0) > 0 >= f(eq/3G). Newton with the analytic slope f' = -3G - k B n (ep +
-        // d)^(n-1) (one pow per iteration), started from the linearised return and kept
-        // inside the bracket by bisection (the slope is unbounded at ep + d = 0 for n < 1).
-        // -1 / f'(0) = 1 / (3G + H0) as ep / (3G ep + k B n ep^n): it does not wait for 1/ep
-        // (two chained divisions were the return's slowest path).
-        const double kBn_pw0 = k * p_.B * p_.n * pw0[j];
-        const double inv_ep = ep > 0.0 ? 1.0 / ep : 0.0;
-        const double inv_s0 = ep > 0.0 ? ep / (3.0 * G * ep + kBn_pw0) : inv_3G;
-        const double H0 = kBn_pw0 * inv_ep;
-        const double hi = eq * inv_3G;
-        double d = (eq - y0) * inv_s0;
-        if (ep > 0.0) {
-            // Second order: f ~ f0 - (3G + H0) d + f''(0) d^2 / 2 with f''(0) = H0 (1 - n) / ep
-            // has the root d = d1 (1 + t + 2 t^2 + ...), t = f''(0) d1 / (2 (3G + H0)). For the
-            // small returns of a relaxing element (t ~ 1e-7) it is exact to ~t^2, so the
-            // first Newton step confirms it.
-            const double t = H0 * (1.0 - p_.n) * inv_ep * d * (0.5 * inv_s0);
-            if (std::fabs(t) < 0.05)
-                d *= 1.0 + t + 2.0 * t * t;
-            // For an increment d <= ep / 20 the return's root is first refined on the Taylor
-            // model (ep + d)^n = ep^n sum_j binom(n, j) (d/ep)^j (10 terms: truncation below
-            // 1e-15 of the hardening) by Newton without pow, so that the pow below
-            // confirms it in one step (before: 2.4 pows per plastic return on
-            // benchmarks/scenes/fom_block.yaml, the start's O(t (d/ep)) error needing a
-            // second Newton step). The pow-based iteration below decides the root as before.
-            if (d <= 0.05 * ep) {
-                const double kB = k * p_.B * pw0[j];
-                // Newton's error after a step s is |f''(xi) / (2 f')| s^2, and for this f
-                // |f''/f'| = |1 - n| / e H / (3G + H) with H = k B n e^(n-1) <= H0 (e >= ep,
-                // H falls with e for n < 1; for n > 1 the Taylor branch still has e <= 1.05
-                // ep): once c2 s^2 <= 1e-14 d the iterate meets the old stop (a further step
-                // below 1e-14 d), so that further step, one P, P' and a division, is skipped.
-                // (As c2 s^2 <= 1e-14 d (3G + H0), c2 = |1 - n| H0 / (2 ep), no division.)
-                const double c2 = newton_c2 * inv_ep * H0, tol2 = 1e-14 * (3.0 * G + H0);
-                for (int it = 0; it < 4; ++it) {
-                    const double x = d * inv_ep;
-                    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-                    const double P = ((bn[0] + bn[1] * x) + x2 * (bn[2] + bn[3] * x)) +
-                                     x4 * ((bn[4] + bn[5] * x) + x2 * (bn[6] + bn[7] * x)) +
-                                     x8 * (bn[8] + bn[9] * x);
-                    const double dP = ((dbn[0] + dbn[1] * x) + x2 * (dbn[2] + dbn[3] * x)) +
-                                      x4 * ((dbn[4] + dbn[5] * x) + x2 * (dbn[6] + dbn[7] * x)) +
-                                      x8 * dbn[8];
-                    const double fm = eq - 3.0 * G * d - k * p_.A - kB * P;
-                    const double step = fm / (3.0 * G + kB * dP * inv_ep);
-                    d += step;
-                    if (!(std::fabs(step) > 1e-14 * d) || !(c2 * step * step > tol2 * d))
-                        break;
-                }
-                if (!(d > 0.0 && d < hi)) // keep the bracket (cannot happen for d << ep)
-                    d = (eq - y0) * inv_s0;
-            }
-        }
+        const double y0 = k * (p_.A + p_.B * pw0[j]);
+        const double eq = std::sqrt(eq2[j]);
         r_i[nr] = i;
         r_eq[nr] = eq;
         r_k[nr] = k;
-        r_d[nr] = d;
-        r_e[nr++] = ep + d;
+        r_y0[nr] = y0;
+        r_ep[nr] = b.eps_p[i];
+        r_pw0[nr] = pw0[j];
+        nr += eq > y0;
+    }
+    for (std::size_t r = 0; r < nr; ++r) {
+        // Solve f(d) = eq - 3G d - k (A + B (ep + d)^n) = 0 on [0, eq/(3G)]: f is decreasing,
+        // f(0) > 0 >= f(eq/3G). Newton with the analytic slope f' = -3G - k B n (ep +
+        // d)^(n-1) (one pow per iteration, pass 3), started from the linearised return and kept
+        // inside the bracket by bisection (the slope is unbounded at ep + d = 0 for n < 1).
+        // -1 / f'(0) = 1 / (3G + H0) as ep / (3G ep + k B n ep^n): it does not wait for 1/ep.
+        const double eq = r_eq[r], k = r_k[r], ep = r_ep[r], y0 = r_y0[r];
+        // (Vectorised with if-conversion: every operation runs in every lane, and selects keep
+        // what the branches kept; -fno-trapping-math lets GCC do that, cmake/R3DTargets.cmake.)
+        const bool hardened = ep > 0.0;
+        const double kBn_pw0 = k * p_.B * p_.n * r_pw0[r];
+        const double inv_ep = hardened ? 1.0 / ep : 0.0;
+        const double inv_s0 = hardened ? ep / (3.0 * G * ep + kBn_pw0) : inv_3G;
+        const double H0 = kBn_pw0 * inv_ep;
+        const double hi = eq * inv_3G;
+        const double d1 = (eq - y0) * inv_s0;
+        // Second order: f ~ f0 - (3G + H0) d + f''(0) d^2 / 2 with f''(0) = H0 (1 - n) / ep has
+        // the root d = d1 (1 + t + 2 t^2 + ...), t = f''(0) d1 / (2 (3G + H0)). For the small
+        // returns of a relaxing element (t ~ 1e-7) it is exact to ~t^2, so the first Newton step
+        // confirms it.
+        const double t = H0 * (1.0 - p_.n) * inv_ep * d1 * (0.5 * inv_s0);
+        double d = hardened & (std::fabs(t) < 0.05) ? d1 * (1.0 + t + 2.0 * t * t) : d1;
+        // For an increment d <= ep / 20 the root is first refined on the Taylor model
+        // (ep + d)^n = ep^n sum_j binom(n, j) (d/ep)^j (10 terms: truncation below 1e-15 of the
+        // hardening) by Newton without pow, so that the pow of pass 3 confirms it in one step
+        // (the start's O(t (d/ep)) error alone needed a second step: 2.4 pows per plastic return
+        // on benchmarks/scenes/fom_block.yaml). Pass 3's pow-based iteration decides the root.
+        // Newton's error after a step s is |f''(xi) / (2 f')| s^2, and for this f |f''/f'| =
+        // |1 - n| / e H / (3G + H) with H = k B n e^(n-1) <= H0 (e >= ep, H falls with e for
+        // n < 1; for n > 1 the Taylor branch still has e <= 1.05 ep): once c2 s^2 <= 1e-14 d the
+        // iterate meets the old stop (a further step below 1e-14 d), so that further step is not
+        // taken. (As c2 s^2 <= 1e-14 d (3G + H0), c2 = |1 - n| H0 / (2 ep), no division.)
+        const bool taylor = hardened & (d <= 0.05 * ep);
+        const double kB = k * p_.B * r_pw0[r];
+        const double c2 = newton_c2 * inv_ep * H0, tol2 = 1e-14 * (3.0 * G + H0);
+        bool iterating = taylor;
+#pragma GCC unroll 4
+        for (int it = 0; it < 4; ++it) {
+            const double x = d * inv_ep;
+            const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+            const double P = ((bn[0] + bn[1] * x) + x2 * (bn[2] + bn[3] * x)) +
+                             x4 * ((bn[4] + bn[5] * x) + x2 * (bn[6] + bn[7] * x)) +
+                             x8 * (bn[8] + bn[9] * x);
+            const double dP = ((dbn[0] + dbn[1] * x) + x2 * (dbn[2] + dbn[3] * x)) +
+                              x4 * ((dbn[4] + dbn[5] * x) + x2 * (dbn[6] + dbn[7] * x)) +
+                              x8 * dbn[8];
+            const double fm = eq - 3.0 * G * d - k * p_.A - kB * P;
+            const double step = fm / (3.0 * G + kB * dP * inv_ep);
+            const double next = d + step;
+            d = iterating ? next : d;
+            iterating =
+                iterating & (std::fabs(step) > 1e-14 * next) & (c2 * step * step > tol2 * next);
+        }
+        // Keep the bracket (cannot happen for d << ep).
+        r_d[r] = taylor & !((d > 0.0) & (d < hi)) ? d1 : d;
+        r_e[r] = ep + r_d[r];
     }
     // The first pow of every return (e = ep + d > 0 unless ep = d = 0, whose pow is not used).
     if (nr > 0)
@@ -354,18 +379,19 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     // 1e-12 d test alone asked for a second pow in 99.99 % of the returns of
     // benchmarks/scenes/fom_block.yaml, whose step only moved d within round-off.
     // The iterations run in lockstep rounds over the block's returns, so that each round's pow
-    // of the returns still iterating is one batch (a lone value costs a whole vector call);
-    // each return goes through exactly the steps of its own loop.
-    double r_lo[kJcBlock], r_hi[kJcBlock];
-    std::size_t act[kJcBlock], nact = nr;
+    // of the returns still iterating is one batch (a lone value costs a whole vector call); each
+    // return goes through exactly the steps of its own loop. A round is one branch-free loop over
+    // the returns still iterating, which sit at the front of the r_ arrays (vector lanes), then a
+    // scalar one that finishes the converged returns and moves the others up.
+    double r_lo[kJcBlock], r_hi[kJcBlock], r_next[kJcBlock];
+    bool r_done[kJcBlock];
     for (std::size_t r = 0; r < nr; ++r) {
-        act[r] = r;
         r_lo[r] = 0.0;
         r_hi[r] = r_eq[r] * inv_3G;
     }
     auto finish = [&](std::size_t r, double d, double e_last, double pw_last) {
         const std::size_t i = r_i[r];
-        const double eq = r_eq[r], ep = b.eps_p[i];
+        const double eq = r_eq[r], ep = r_ep[r];
         const double y = eq - 3.0 * G * d; // = sigma_y(ep + d) at the root
         const double scale = eq > 0.0 ? y / eq : 0.0;
         for (int c = 0; c < 6; ++c)
@@ -379,63 +405,52 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
         b.plastic_work[i] = y * d;
     };
     constexpr int kMaxIterations = 60;
+    const double kBn = p_.B * p_.n;
+    std::size_t nact = nr;
     for (int it = 0; it < kMaxIterations && nact > 0; ++it) {
-        std::size_t still = 0;
-        for (std::size_t q = 0; q < nact; ++q) {
-            const std::size_t r = act[q];
-            const double eq = r_eq[r], k = r_k[r];
-            double& lo = r_lo[r];
-            double& hi = r_hi[r];
-            const double tol_f = 1e-15 * (eq * inv_3G);
-            double d = r_d[r];
+        for (std::size_t r = 0; r < nact; ++r) {
+            const double eq = r_eq[r], k = r_k[r], d = r_d[r];
             const double e = r_e[r]; // eps_p + d
             const double pw = e > 0.0 ? r_pw[r] : 0.0;
             const double f = eq - 3.0 * G * d - k * (p_.A + p_.B * pw);
-            if (f > 0.0)
-                lo = d;
-            else
-                hi = d;
-            bool done = f == 0.0 || hi - lo <= 1e-14 * hi;
-            if (!done) {
-                // The Newton step -f/f' = f e / se with se = -f' e = 3G e + k B n pw, and its
-                // test |f/f'| <= tol as |f| e <= tol se: the common one-step return divides by
-                // nothing.
-                const double tol = 1e-12 * d + tol_f;
-                double next = d;
-                if (e > 0.0) {
-                    const double se = 3.0 * G * e + k * p_.B * p_.n * pw;
-                    if (std::fabs(f) * e <= tol * se)
-                        done = true;
-                    else
-                        next = d + f * e / se;
-                } else {
-                    next = d + f * inv_3G;
-                    if (std::fabs(next - d) <= tol)
-                        done = true;
-                }
-                if (!done) {
-                    if (!(next > lo && next < hi))
-                        next = 0.5 * (lo + hi);
-                    d = next;
-                }
+            const double lo = f > 0.0 ? d : r_lo[r];
+            const double hi = f > 0.0 ? r_hi[r] : d;
+            // The Newton step -f/f' = f e / se with se = -f' e = 3G e + k B n pw, and its test
+            // |f/f'| <= tol as |f| e <= tol se (e > 0); at e = 0 the slope is 3G.
+            const double tol = 1e-12 * d + 1e-15 * (eq * inv_3G);
+            const double se = 3.0 * G * e + k * kBn * pw;
+            const bool sloped = e > 0.0;
+            const double next_s = d + f * e / se, next_0 = d + f * inv_3G;
+            const double next = sloped ? next_s : next_0;
+            const bool small = (sloped & (std::fabs(f) * e <= tol * se)) |
+                               (!sloped & (std::fabs(next_0 - d) <= tol));
+            const bool done = (f == 0.0) | (hi - lo <= 1e-14 * hi) | small;
+            const double kept = (next > lo) & (next < hi) ? next : 0.5 * (lo + hi);
+            r_lo[r] = lo;
+            r_hi[r] = hi;
+            r_next[r] = done ? d : kept;
+            r_done[r] = done;
+            r_pw[r] = pw;
+        }
+        std::size_t still = 0;
+        for (std::size_t r = 0; r < nact; ++r) {
+            if (r_done[r] || it + 1 == kMaxIterations) {
+                finish(r, r_next[r], r_e[r], r_pw[r]);
+                continue;
             }
-            if (done || it + 1 == kMaxIterations) {
-                finish(r, d, e, pw);
-            } else {
-                r_d[r] = d;
-                r_e[r] = b.eps_p[r_i[r]] + d;
-                act[still++] = r;
-            }
+            r_i[still] = r_i[r];
+            r_eq[still] = r_eq[r];
+            r_k[still] = r_k[r];
+            r_ep[still] = r_ep[r];
+            r_lo[still] = r_lo[r];
+            r_hi[still] = r_hi[r];
+            r_d[still] = r_next[r];
+            r_e[still] = r_ep[r] + r_next[r];
+            ++still;
         }
         nact = still;
-        if (nact > 0) {
-            double xs[kJcBlock] = {}, ys[kJcBlock];
-            for (std::size_t q = 0; q < nact; ++q)
-                xs[q] = r_e[act[q]];
-            pow_batch(xs, p_.n, ys, nact);
-            for (std::size_t q = 0; q < nact; ++q)
-                r_pw[act[q]] = ys[q];
-        }
+        if (nact > 0)
+            pow_batch(r_e, p_.n, r_pw, nact);
     }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -74,4 +75,31 @@ TEST(VectorMath, PowBatchValueDependsOnlyOnItsArgument) {
     pow_batch(rev.data(), 0.31, out.data(), rev.size());
     for (std::size_t i = 0; i < x.size(); ++i)
         EXPECT_TRUE(same_bits(out[x.size() - 1 - i], ref[i])) << i;
+}
+
+// log_batch as the Johnson-Cook rate factor uses it: ln of the squared rate ratio, from 1 (no
+// rate effect) to 1e16 ((1e8 / s)^2). The bound is the one measured, asserted; ln 1 is exactly
+// 0 (the factor 1 of a ratio at the reference rate), and a value depends only on its argument.
+// Measured with AVX-512 (2026-12-15): worst 1.312 ulp; asserted <= 2 ulp.
+// In the rate factor 1 + C/2 ln(ratio^2), 2 ulp of the log is below 1e-17 of the flow stress.
+TEST(VectorMath, LogBatchIsWithinTwoUlpOfLongDoubleLogAndPositionFree) {
+    std::mt19937_64 gen(13);
+    std::uniform_real_distribution<double> logx(0.0, 16.0);
+    std::vector<double> x(20000), out(x.size());
+    for (auto& v : x)
+        v = std::pow(10.0, logx(gen));
+    x[0] = 1.0;
+    r3d::physics::log_batch(x.data(), out.data(), x.size());
+    EXPECT_EQ(out[0], 0.0);
+    double worst = 0.0;
+    for (std::size_t i = 1; i < x.size(); ++i)
+        worst = std::max(worst, ulps(out[i], std::log(static_cast<long double>(x[i]))));
+    EXPECT_LE(worst, 2.0);
+    std::printf("log_batch: worst %.3f ulp over %zu values\n", worst, x.size() - 1);
+    for (std::size_t len : {std::size_t{1}, std::size_t{3}, std::size_t{9}, std::size_t{17}}) {
+        std::vector<double> o(len);
+        r3d::physics::log_batch(x.data() + 5, o.data(), len);
+        for (std::size_t i = 0; i < len; ++i)
+            ASSERT_TRUE(same_bits(o[i], out[5 + i])) << "len " << len << " i " << i;
+    }
 }

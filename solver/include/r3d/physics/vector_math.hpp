@@ -16,4 +16,9 @@ namespace r3d::physics {
 /// ~15 ns per value with AVX-512 (benchmarks/RESULTS.md, branch vec9).
 void pow_batch(const double* x, double y, double* out, std::size_t n);
 
+/// out[i] = ln x[i] for i < n (x[i] > 0 finite), by libmvec's vector log in the same lanes and
+/// with the same guarantees of reproducibility as pow_batch; its error bound is asserted in
+/// tests/physics/test_vector_math.cpp.
+void log_batch(const double* x, double* out, std::size_t n);
+
 } // namespace r3d::physics
