@@ -226,19 +226,31 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
     std::vector<std::vector<std::int32_t>> part(nch);
     for_node_chunks(ns, [&](std::size_t c, std::size_t i0, std::size_t i1) {
         auto& out = part[c];
+        std::vector<std::int32_t> hits;
         for (std::size_t i = i0; i < i1; ++i) {
             const auto a = S.nodes[i];
             const double px = n.x[a], py = n.y[a], pz = n.z[a];
             const auto bucket = static_cast<std::size_t>(
                 (hash_cell(cell_of(px, 0), cell_of(py, 1), cell_of(pz, 2)) >> 1) & (nb - 1));
             const auto before = out.size();
-            std::int32_t last = -1;
-            for (auto q = bucket_offset_[bucket]; q < bucket_offset_[bucket + 1]; ++q) {
+            // First the bucket's faces whose box holds the node, without a branch per entry (the
+            // scan's box tests mispredicted: they were 12 % of the demo's samples), then the
+            // other tests on those.
+            const auto q0 = static_cast<std::size_t>(bucket_offset_[bucket]),
+                       q1 = static_cast<std::size_t>(bucket_offset_[bucket + 1]);
+            hits.resize(q1 - q0);
+            std::size_t nh = 0;
+            for (std::size_t q = q0; q < q1; ++q) {
                 const auto f = bucket_face_[q];
+                const double* b = &box_[6 * static_cast<std::size_t>(f)];
+                hits[nh] = f;
+                nh += !((px < b[0]) | (px > b[3]) | (py < b[1]) | (py > b[4]) | (pz < b[2]) |
+                        (pz > b[5]));
+            }
+            std::int32_t last = -1;
+            for (std::size_t h = 0; h < nh; ++h) {
+                const auto f = hits[h];
                 if (f == last)
-                    continue;
-                const double* b = &box_[6 * f];
-                if (px < b[0] || px > b[3] || py < b[1] || py > b[4] || pz < b[2] || pz > b[5])
                     continue;
                 const auto* fn = &S.face_nodes[3 * f];
                 if (fn[0] == a || fn[1] == a || fn[2] == a)
