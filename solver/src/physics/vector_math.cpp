@@ -23,59 +23,48 @@ __m128d _ZGVbN2v_log(__m128d);
 namespace r3d::physics {
 namespace {
 
+// The widest instruction set the build targets: its vector type, lane count and intrinsics.
 #if defined(__x86_64__) && defined(__AVX512F__)
 constexpr std::size_t kLanes = 8;
 using Vec = __m512d;
-inline Vec load(const double* p) {
-    return _mm512_loadu_pd(p);
-}
-inline void store(double* p, Vec v) {
-    _mm512_storeu_pd(p, v);
-}
-inline Vec broadcast(double y) {
-    return _mm512_set1_pd(y);
-}
-inline Vec vpow(Vec x, Vec y) {
-    return _ZGVeN8vv_pow(x, y);
-}
-inline Vec vlog(Vec x) {
-    return _ZGVeN8v_log(x);
-}
+#define R3D_VM_LOADU _mm512_loadu_pd
+#define R3D_VM_STOREU _mm512_storeu_pd
+#define R3D_VM_SET1 _mm512_set1_pd
+#define R3D_VM_POW _ZGVeN8vv_pow
+#define R3D_VM_LOG _ZGVeN8v_log
 #elif defined(__x86_64__) && defined(__AVX2__)
 constexpr std::size_t kLanes = 4;
 using Vec = __m256d;
-inline Vec load(const double* p) {
-    return _mm256_loadu_pd(p);
-}
-inline void store(double* p, Vec v) {
-    _mm256_storeu_pd(p, v);
-}
-inline Vec broadcast(double y) {
-    return _mm256_set1_pd(y);
-}
-inline Vec vpow(Vec x, Vec y) {
-    return _ZGVdN4vv_pow(x, y);
-}
-inline Vec vlog(Vec x) {
-    return _ZGVdN4v_log(x);
-}
+#define R3D_VM_LOADU _mm256_loadu_pd
+#define R3D_VM_STOREU _mm256_storeu_pd
+#define R3D_VM_SET1 _mm256_set1_pd
+#define R3D_VM_POW _ZGVdN4vv_pow
+#define R3D_VM_LOG _ZGVdN4v_log
 #elif defined(__x86_64__)
 constexpr std::size_t kLanes = 2;
 using Vec = __m128d;
+#define R3D_VM_LOADU _mm_loadu_pd
+#define R3D_VM_STOREU _mm_storeu_pd
+#define R3D_VM_SET1 _mm_set1_pd
+#define R3D_VM_POW _ZGVbN2vv_pow
+#define R3D_VM_LOG _ZGVbN2v_log
+#endif
+
+#if defined(__x86_64__)
 inline Vec load(const double* p) {
-    return _mm_loadu_pd(p);
+    return R3D_VM_LOADU(p);
 }
 inline void store(double* p, Vec v) {
-    _mm_storeu_pd(p, v);
+    R3D_VM_STOREU(p, v);
 }
 inline Vec broadcast(double y) {
-    return _mm_set1_pd(y);
+    return R3D_VM_SET1(y);
 }
 inline Vec vpow(Vec x, Vec y) {
-    return _ZGVbN2vv_pow(x, y);
+    return R3D_VM_POW(x, y);
 }
 inline Vec vlog(Vec x) {
-    return _ZGVbN2v_log(x);
+    return R3D_VM_LOG(x);
 }
 #else
 constexpr std::size_t kLanes = 1;
