@@ -259,12 +259,12 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     }
 
     // Pass 2: the yield tests; each return's start d, refined on the Taylor model, queued with
-    // e = eps_p + d for the first pow of its Newton iteration. In four loops, so that the
-    // arithmetic runs in vector lanes: (a) the rate-free test of every element, its candidates
-    // compacted; (b) their rate ratios and one batch of logs; (c) the rate test, the returns
-    // compacted; (d) every return's start, branch-free (selects instead of branches: a lane's
-    // Newton iteration on the Taylor model stops changing d where the scalar loop broke off).
-    // Compaction writes every index and advances the count only for a kept one (no branch).
+    // e = eps_p + d for the first pow of its Newton iteration. In four loops and a batch, so that
+    // the arithmetic runs in vector lanes: (a) the rate ratio of every element; (b) the rate-free
+    // test, its candidates compacted, then one batch of logs of their ratios; (c) the rate test,
+    // the returns compacted; (d) every return's start, branch-free (selects instead of branches: a
+    // lane's Newton iteration on the Taylor model stops changing d where the scalar loop broke
+    // off). Compaction writes every index and advances the count only for a kept one (no branch).
     double r_eq[kJcBlock], r_k[kJcBlock], r_d[kJcBlock], r_e[kJcBlock] = {}, r_pw[kJcBlock];
     double r_ep[kJcBlock], r_y0[kJcBlock], r_pw0[kJcBlock];
     std::size_t r_i[kJcBlock], nr = 0;
@@ -272,14 +272,14 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     // factor from (eps_dot / eps_dot0)^2 = 2/3 D':D' / eps_dot0^2, ln of the ratio as half the ln
     // of its square (no root); ratios <= 1 (and NaN) get the factor 1, their log of 1 unused.
     double r2[kJcBlock];
-    const std::size_t nb_ = i1 - i0;
+    const std::size_t nblock = i1 - i0;
     const double* const D0 = b.D[0] + i0;
     const double* const D1 = b.D[1] + i0;
     const double* const D2 = b.D[2] + i0;
     const double* const D3 = b.D[3] + i0;
     const double* const D4 = b.D[4] + i0;
     const double* const D5 = b.D[5] + i0;
-    for (std::size_t j = 0; j < nb_; ++j) {
+    for (std::size_t j = 0; j < nblock; ++j) {
         const double tr3 = (D0[j] + D1[j] + D2[j]) * (1.0 / 3.0);
         const double dd[6] = {D0[j] - tr3, D1[j] - tr3, D2[j] - tr3, D3[j], D4[j], D5[j]};
         const double ratio2 = ddot6(dd, dd) * inv_rate2;
