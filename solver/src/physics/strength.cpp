@@ -380,7 +380,11 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     // benchmarks/scenes/fom_block.yaml, whose step only moved d within round-off.
     // The iterations run in lockstep rounds over the block's returns, so that each round's pow
     // of the returns still iterating is one batch (a lone value costs a whole vector call); each
-    // return goes through exactly the steps of its own loop. A round is one branch-free loop over
+    // return goes through the steps of its own loop. (The vector bodies and the scalar remainders
+    // of these loops round differently, so an element's last bits depend on its place among the
+    // block's returns, within the stop below: test_strength.cpp's JohnsonCookBatch... test. The
+    // blocks are fixed by the mesh's chunks, so runs stay reproducible on any thread count.)
+    // A round is one branch-free loop over
     // the returns still iterating, which sit at the front of the r_ arrays (vector lanes), then a
     // scalar one that finishes the converged returns and moves the others up.
     double r_lo[kJcBlock], r_hi[kJcBlock], r_next[kJcBlock];

@@ -8,7 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
 using namespace r3d::physics;
 
@@ -193,4 +197,130 @@ TEST(Strength, JohnsonCookSmallReturnsSitOnTheYieldSurfaceToRoundOff) {
     std::printf("[ measured ] JC small returns (Taylor branch): worst |sigma_eq - sigma_y| / "
                 "sigma_y = %.2e\n",
                 worst);
+}
+
+// The block form of the Johnson-Cook update (compacted candidates and returns, lockstep Newton
+// rounds in vector lanes) on 300 elements (four full blocks of 64 and a tail) mixing elastic
+// steps, first yield (eps_p = 0), small returns from a hardened state (the Taylor start), large
+// returns and hot elements:
+// - each element gets what it gets alone to the return's own stop (a last Newton step below
+//   1e-12 d): the vectorised loops' bodies and their scalar remainders round differently, so an
+//   element's last bits depend on its place among the block's returns (measured below: up to
+//   1.1e-12 of the plastic work; 0 with strength.cpp built with -fno-tree-vectorize). The blocks
+//   are the mesh's element chunks, the same for any thread count, so runs stay bitwise reproducible
+//   (the solver's 1- vs 2-thread and restart tests);
+// - the memos change no bit (a second batch with them filled);
+// - every plastic element ends on its yield surface.
+TEST(Strength, JohnsonCookBatchMatchesEachElementAloneAndSitsOnTheYieldSurface) {
+    const JohnsonCookStrength jc(kOfhcCu);
+    constexpr std::size_t n = 300;
+    const double dt = 1e-7;
+    std::mt19937_64 gen(17);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<One> elems(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        One& o = elems[i];
+        const int kind = static_cast<int>(i % 5);
+        o.eps_p = kind == 1 ? 0.0 : std::pow(10.0, -3.0 + 3.0 * u(gen)); // 1e-3 .. 1
+        o.T = kind == 4 ? 800.0 + 400.0 * u(gen) : 293.0 + 200.0 * u(gen);
+        const double rate = std::pow(10.0, 5.0 * u(gen)); // 1 .. 1e5 /s
+        o.D[0] = o.D[1] = 0.5 * rate, o.D[2] = -rate;
+        o.D[3] = 0.3 * rate * (u(gen) - 0.5);
+        o.W[0] = 1e3 * (u(gen) - 0.5), o.W[2] = 1e3 * (u(gen) - 0.5);
+        const double y = jc.flow_stress(o.eps_p, rate, o.T);
+        // Elastic (0.5 y), at the surface (small return), or far beyond it (large return).
+        const double over = kind == 0 ? 0.5 : (kind == 3 ? 1.0 + 0.2 * u(gen) : 1.0);
+        const double sig = over * y + (kind == 3 ? 3.0 * kOfhcCu.G * 0.02 : 0.0);
+        o.s[0] = o.s[1] = sig / 3.0, o.s[2] = -2.0 * sig / 3.0;
+    }
+    // The batch's arrays (SoA), set to the initial states by reset().
+    std::vector<double> D[6], W[3], s[6], ep(n), T(n), wp(n), memo[4];
+    for (auto* v : {&D[0], &D[1], &D[2], &D[3], &D[4], &D[5], &W[0], &W[1], &W[2], &s[0], &s[1],
+                    &s[2], &s[3], &s[4], &s[5]})
+        v->resize(n);
+    for (auto& v : memo)
+        v.assign(n, std::numeric_limits<double>::quiet_NaN());
+    auto reset = [&] {
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int k = 0; k < 6; ++k) {
+                D[k][i] = elems[i].D[k];
+                s[k][i] = elems[i].s[k];
+            }
+            for (int k = 0; k < 3; ++k)
+                W[k][i] = elems[i].W[k];
+            ep[i] = elems[i].eps_p;
+            T[i] = elems[i].T;
+        }
+    };
+    DeviatoricBatch b;
+    b.n = n;
+    for (int k = 0; k < 6; ++k) {
+        b.D[k] = D[k].data();
+        b.s[k] = s[k].data();
+    }
+    for (int k = 0; k < 3; ++k)
+        b.W[k] = W[k].data();
+    b.eps_p = ep.data();
+    b.temperature = T.data();
+    b.plastic_work = wp.data();
+
+    reset();
+    jc.update(b, dt); // without memos
+    std::size_t plastic = 0, large = 0;
+    double worst_yield = 0.0, worst_alone = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        One o = elems[i];
+        jc.update(o.batch(), dt); // alone
+        const double sv[6] = {s[0][i], s[1][i], s[2][i], s[3][i], s[4][i], s[5][i]};
+        const double eq = von_mises(sv);
+        const double d = ep[i] - elems[i].eps_p;
+        // Against the element alone, within what the return's stop leaves of d: each of the two
+        // solves stops within tol = 1e-12 d + 1e-15 eq / 3G of the root, so their d differ by
+        // <= 2 tol, the stresses (s scaled by 1 - 3G d / eq) by <= 3G 2 tol, the plastic work
+        // (sigma_y d) by <= eq 2 tol; plus round-off.
+        const double dd_tol = 2.0 * (1e-12 * d + 1e-15 * eq / (3.0 * kOfhcCu.G));
+        for (int k = 0; k < 6; ++k)
+            EXPECT_LE(std::fabs(o.s[k] - s[k][i]), 3.0 * kOfhcCu.G * dd_tol + 1e-14 * eq) << i;
+        EXPECT_LE(std::fabs(o.eps_p - ep[i]), dd_tol + 2e-16 * ep[i]) << i;
+        EXPECT_LE(std::fabs(o.wp - wp[i]), eq * dd_tol + 1e-14 * wp[i]) << i;
+        if (wp[i] > 0.0)
+            worst_alone = std::max(worst_alone, std::fabs(o.wp - wp[i]) / wp[i]);
+        if (d > 0.0) {
+            ++plastic;
+            large += d > 0.05 * elems[i].eps_p;
+            const double tr3 = (D[0][i] + D[1][i] + D[2][i]) / 3.0;
+            const double dd[6] = {D[0][i] - tr3, D[1][i] - tr3, D[2][i] - tr3,
+                                  D[3][i],       D[4][i],       D[5][i]};
+            const double rate = std::sqrt(2.0 / 3.0 * ddot6(dd, dd));
+            const double y = jc.flow_stress(ep[i], rate, T[i]);
+            worst_yield = std::max(worst_yield, std::fabs(eq - y) / y);
+        }
+    }
+    EXPECT_GT(plastic, n / 2) << "the mix must return most elements";
+    EXPECT_GT(large, n / 10) << "and some of them beyond the Taylor branch";
+    // The pow-based Newton's documented stop: a last step below 1e-12 d, a stress error up to
+    // 3G 1e-12 d, below 1e-9 of the flow stress for these d (<= ~1).
+    EXPECT_LT(worst_yield, 1e-9);
+    std::printf(
+        "[ measured ] JC batch: %zu of %zu plastic (%zu beyond the Taylor branch), worst "
+        "|sigma_eq - sigma_y| / sigma_y = %.2e, worst relative difference of the plastic work "
+        "from the element alone %.2e\n",
+        plastic, n, large, worst_yield, worst_alone);
+
+    // The same batch again with the memos, filled by a first step from the same states: the bits
+    // of the run without them.
+    const std::vector<double> s0 = s[0], s3 = s[3], ep_ref = ep, wp_ref = wp;
+    for (int k = 0; k < 4; ++k)
+        b.memo[k] = memo[k].data();
+    reset();
+    jc.update(b, dt); // fills the memos (keyed on the initial eps_p and T)
+    reset();
+    jc.update(b, dt); // memo hits for every element
+    auto same = [](double a, double c) { return std::memcmp(&a, &c, sizeof a) == 0; };
+    for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_TRUE(same(ep[i], ep_ref[i])) << i;
+        ASSERT_TRUE(same(wp[i], wp_ref[i])) << i;
+        ASSERT_TRUE(same(s[0][i], s0[i])) << i;
+        ASSERT_TRUE(same(s[3][i], s3[i])) << i;
+    }
 }
