@@ -20,7 +20,9 @@ add_library(r3d_native INTERFACE)
 # feenableexcept) nor reads their flags, so an operation whose result a branch would discard may run
 # in a vector lane and be selected away; without it GCC keeps the branch, and the loop scalar (the
 # Johnson-Cook returns' starts, physics/strength.cpp). Neither option changes a computed value.
-target_compile_options(r3d_native INTERFACE -fno-math-errno -fno-trapping-math)
+# -fopenmp-simd (any build, also without OpenMP): `#pragma omp simd` on the element pass's loops,
+# which asserts that their iterations are independent (time/solver.cpp).
+target_compile_options(r3d_native INTERFACE -fno-math-errno -fno-trapping-math -fopenmp-simd)
 if(R3D_NATIVE)
     target_compile_options(r3d_native INTERFACE -march=native)
 endif()

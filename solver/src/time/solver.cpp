@@ -660,60 +660,86 @@ void Solver::element_pass() {
             Wc[i] = wc * dt_avg;
         }
         chunk_geometry(n, 0.5 * dt, cx_n1[0], cv_mid[0], D[0], W[0], cof[0], vnew_g, vmid_g, h);
-        for (std::int32_t i = 0; i < n; ++i) {
-            const std::int64_t e = ch.begin + i;
-            ep_old[i] = E.eps_p[e];
-            if (!E.alive[e]) {
-                // Converted: a no-op through the batch (s = 0, D = W = 0, volumes frozen).
-                for (int k = 0; k < 6; ++k)
-                    D[k][i] = 0.0;
-                for (int k = 0; k < 3; ++k)
-                    W[k][i] = 0.0;
-                for (auto& gr : cof)
-                    gr[i] = 0.0;
-                Vnew[i] = Vmid[i] = E.volume[e];
-                VB[i] = E.vbar[e];
-                h[i] = 1.0;
-                rho[i] = E.mass[e] / VB[i];
-                dV[i] = dVp[i] = 0.0;
-                qnew[i] = 0.0;
-                sD_old[i] = 0.0;
-                Wc[i] = 0.0;
-                continue;
-            }
+        // The chunk's element state, indexed by i. The lambdas below capture these pointers by
+        // value: captured by reference, a pointer is reloaded in the loop and the loop stays scalar
+        // (`#pragma omp simd` asserts only that the iterations are independent).
+        const std::int64_t e0 = ch.begin;
+        const double *const s0 = E.s[0].data() + e0, *const s1 = E.s[1].data() + e0,
+                            *const s2 = E.s[2].data() + e0, *const s3 = E.s[3].data() + e0,
+                            *const s4 = E.s[4].data() + e0, *const s5 = E.s[5].data() + e0;
+        const double* const mass = E.mass.data() + e0;
+        const double* const eps_p = E.eps_p.data() + e0;
+        const double* const snd = E.sound_speed.data() + e0;
+        const std::uint8_t* const alive = E.alive.data() + e0;
+        double* const volume = E.volume.data() + e0;
+        double* const vbar = E.vbar.data() + e0;
+        double* const energy = E.energy.data() + e0;
+        double* const pressure = E.pressure.data() + e0;
+        double* const de_scheme = E.de_scheme.data() + e0;
+        double* const q = E.q.data() + e0;
+        double* const plastic_work = E.plastic_work.data() + e0;
+        double* const temperature = E.temperature.data() + e0;
+        double* const corner_force = E.corner_force.data() + 12 * e0;
+        // The pre-strength state: sD_old = s^n : D, and from V, V_bar: rho, dV, dV_bar, q.
+        const auto s_dot_d = [&, s0, s1, s2, s3, s4, s5](std::int32_t i) {
+            const double s_old[6] = {s0[i], s1[i], s2[i], s3[i], s4[i], s5[i]};
             const double d[6] = {D[0][i], D[1][i], D[2][i], D[3][i], D[4][i], D[5][i]};
-            if (!(vnew_g[i] > 0.0) || !(vmid_g[i] > 0.0)) {
-                if (distortion_fails) {
-                    if (!E.failure_cause[e]) {
-                        E.failure_cause[e] = physics::kDistortion;
-                        ++nfailed;
-                    }
-                } else if (bad < 0) {
-                    bad = e;
-                    bad_kind = kInverted;
-                }
-                // Keep the arithmetic finite; the step is abandoned after the pass.
-                Vnew[i] = E.volume[e];
-                Vmid[i] = E.volume[e];
-                h[i] = 1.0;
-                for (auto& gr : cof)
-                    gr[i] = 0.0;
-                for (int k = 0; k < 6; ++k)
-                    D[k][i] = 0.0;
-                for (int k = 0; k < 3; ++k)
-                    W[k][i] = 0.0;
-            } else {
+            return physics::ddot6(s_old, d);
+        };
+        const auto derive = [&, mass, volume, vbar, snd](std::int32_t i) {
+            rho[i] = mass[i] / VB[i];
+            dV[i] = Vnew[i] - volume[i];
+            dVp[i] = VB[i] - vbar[i];
+            const double trD = D[0][i] + D[1][i] + D[2][i];
+            qnew[i] = physics::bulk_viscosity(visc, rho[i], h[i], snd[i], trD);
+        };
+        // Every element alive and none inverted (nearly every chunk): one vectorised loop for the
+        // plain formulation; otherwise per element, with the rare cases.
+        int special = 0;
+#pragma omp simd reduction(| : special)
+        for (std::int32_t i = 0; i < n; ++i)
+            special |= static_cast<int>(!alive[i]) | static_cast<int>(!(vnew_g[i] > 0.0)) |
+                       static_cast<int>(!(vmid_g[i] > 0.0));
+        const bool all_alive = special == 0 || [&] {
+            for (std::int32_t i = 0; i < n; ++i)
+                if (!alive[i])
+                    return false;
+            return true;
+        }();
+        if (special == 0 && !avg) {
+#pragma omp simd
+            for (std::int32_t i = 0; i < n; ++i) {
+                ep_old[i] = eps_p[i];
+                sD_old[i] = s_dot_d(i);
                 Vnew[i] = vnew_g[i];
                 Vmid[i] = vmid_g[i];
+                VB[i] = Vnew[i];
+                derive(i);
             }
-            // The volume the EOS sees: the element's own, or V0_e mean_a J_a (nodal_pressure).
-            VB[i] = Vnew[i];
-            if (avg) {
-                const double* J = node_J_.data();
-                VB[i] =
-                    volume0_[e] * 0.25 *
-                    (J[conn[4 * e]] + J[conn[4 * e + 1]] + J[conn[4 * e + 2]] + J[conn[4 * e + 3]]);
-                if (!(VB[i] > 0.0)) {
+        } else {
+            for (std::int32_t i = 0; i < n; ++i) {
+                const std::int64_t e = ch.begin + i;
+                ep_old[i] = E.eps_p[e];
+                if (!E.alive[e]) {
+                    // Converted: a no-op through the batch (s = 0, D = W = 0, volumes frozen).
+                    for (int k = 0; k < 6; ++k)
+                        D[k][i] = 0.0;
+                    for (int k = 0; k < 3; ++k)
+                        W[k][i] = 0.0;
+                    for (auto& gr : cof)
+                        gr[i] = 0.0;
+                    Vnew[i] = Vmid[i] = E.volume[e];
+                    VB[i] = E.vbar[e];
+                    h[i] = 1.0;
+                    rho[i] = E.mass[e] / VB[i];
+                    dV[i] = dVp[i] = 0.0;
+                    qnew[i] = 0.0;
+                    sD_old[i] = 0.0;
+                    Wc[i] = 0.0;
+                    continue;
+                }
+                sD_old[i] = s_dot_d(i); // with D before an inverted element's reset below
+                if (!(vnew_g[i] > 0.0) || !(vmid_g[i] > 0.0)) {
                     if (distortion_fails) {
                         if (!E.failure_cause[e]) {
                             E.failure_cause[e] = physics::kDistortion;
@@ -723,17 +749,42 @@ void Solver::element_pass() {
                         bad = e;
                         bad_kind = kInverted;
                     }
-                    VB[i] = E.vbar[e];
+                    // Keep the arithmetic finite; the step is abandoned after the pass.
+                    Vnew[i] = E.volume[e];
+                    Vmid[i] = E.volume[e];
+                    h[i] = 1.0;
+                    for (auto& gr : cof)
+                        gr[i] = 0.0;
+                    for (int k = 0; k < 6; ++k)
+                        D[k][i] = 0.0;
+                    for (int k = 0; k < 3; ++k)
+                        W[k][i] = 0.0;
+                } else {
+                    Vnew[i] = vnew_g[i];
+                    Vmid[i] = vmid_g[i];
                 }
+                // The volume the EOS sees: the element's own, or V0_e mean_a J_a (nodal_pressure).
+                VB[i] = Vnew[i];
+                if (avg) {
+                    const double* J = node_J_.data();
+                    VB[i] = volume0_[e] * 0.25 *
+                            (J[conn[4 * e]] + J[conn[4 * e + 1]] + J[conn[4 * e + 2]] +
+                             J[conn[4 * e + 3]]);
+                    if (!(VB[i] > 0.0)) {
+                        if (distortion_fails) {
+                            if (!E.failure_cause[e]) {
+                                E.failure_cause[e] = physics::kDistortion;
+                                ++nfailed;
+                            }
+                        } else if (bad < 0) {
+                            bad = e;
+                            bad_kind = kInverted;
+                        }
+                        VB[i] = E.vbar[e];
+                    }
+                }
+                derive(i);
             }
-            rho[i] = E.mass[e] / VB[i];
-            dV[i] = Vnew[i] - E.volume[e];
-            dVp[i] = VB[i] - E.vbar[e];
-            const double trD = D[0][i] + D[1][i] + D[2][i];
-            qnew[i] = physics::bulk_viscosity(visc, rho[i], h[i], E.sound_speed[e], trD);
-            const double s_old[6] = {E.s[0][e], E.s[1][e], E.s[2][e],
-                                     E.s[3][e], E.s[4][e], E.s[5][e]};
-            sD_old[i] = physics::ddot6(s_old, d);
         }
         // (7)-(8): deviatoric stress of the whole chunk.
         physics::DeviatoricBatch batch;
@@ -773,15 +824,20 @@ void Solver::element_pass() {
             mat.eos->evaluate(rho_s, {e_pred, nn}, {p_pred, nn}, {c_tmp, nn});
         // Corrector: replace P^n by (P^n + P_pred)/2 in the volumetric work; then the compatible
         // correction delta^n = W_e^n - (dE^{n-1} + dE^n)/2 (solver.hpp).
-        for (std::int32_t i = 0; i < n; ++i) {
-            const std::int64_t e = ch.begin + i;
-            if (!E.alive[e])
-                continue; // a particle now: its energy went with it
-            const double m = E.mass[e];
-            const double e_new = e_pred[i] - 0.5 * (p_pred[i] - E.pressure[e]) * dVp[i] * inv_m[i];
-            const double dE = m * (e_new - E.energy[e]);
-            E.energy[e] = e_new + (Wc[i] - 0.5 * (E.de_scheme[e] + dE)) * inv_m[i];
-            E.de_scheme[e] = dE;
+        const auto correct = [&, mass, pressure, energy, de_scheme](std::int32_t i) {
+            const double e_new = e_pred[i] - 0.5 * (p_pred[i] - pressure[i]) * dVp[i] * inv_m[i];
+            const double dE = mass[i] * (e_new - energy[i]);
+            energy[i] = e_new + (Wc[i] - 0.5 * (de_scheme[i] + dE)) * inv_m[i];
+            de_scheme[i] = dE;
+        };
+        if (all_alive) {
+#pragma omp simd
+            for (std::int32_t i = 0; i < n; ++i)
+                correct(i);
+        } else {
+            for (std::int32_t i = 0; i < n; ++i)
+                if (alive[i]) // else a particle now: its energy went with it
+                    correct(i);
         }
         if (affine) {
             for (std::int32_t i = 0; i < n; ++i) {
@@ -796,55 +852,68 @@ void Solver::element_pass() {
                               {E.pressure.data() + ch.begin, nn},
                               {E.sound_speed.data() + ch.begin, nn});
         }
-        // Temperature, corner forces (6), element time step, partial sums.
-        // The time-step minimum over h / den compared as h den_min < h_min den (h, den > 0): one
-        // division per chunk instead of one per element.
-        double ie = 0.0, wpl = 0.0, wvi = 0.0, h_min = std::numeric_limits<double>::infinity(),
-               den_min = 1.0;
-        std::int64_t argmin = -1;
+        // Temperature, corner forces (6) and each element's time-step denominator: per element
+        // (vectorised when every element is alive); then failure, and per element in order the
+        // partial sums, the first non-finite state and the time-step minimum.
+        double den[kChunk], q_avg[kChunk];
+        // The forces by component row first (a vector loop stores whole rows; corner_force's
+        // rows of 12 per element are not a group it can store), then copied out per element.
+        double(&fl)[12][kChunk] = cx_n1; // x^{n+1} is not read any more
         const double heat = mat.cv > 0.0 ? mat.taylor_quinney / mat.cv : 0.0;
-        for (std::int32_t i = 0; i < n; ++i) {
-            const std::int64_t e = ch.begin + i;
-            if (!E.alive[e])
-                continue;
-            const double q_avg = 0.5 * (E.q[e] + qnew[i]);
-            wvi -= q_avg * dV[i];
-            wpl += wp[i] * Vmid[i];
+        const double p_weight = avg ? 0.0 : 1.0;
+        const auto finish = [&, s0, s1, s2, s3, s4, s5, snd, q, plastic_work, temperature, volume,
+                             vbar, pressure](std::int32_t i) {
+            q_avg[i] = 0.5 * (q[i] + qnew[i]);
             const double inv_rho = VB[i] * inv_m[i];
-            E.plastic_work[e] += wp[i] * inv_rho; // J/kg, as the heating below
-            E.temperature[e] += heat * wp[i] * inv_rho;
-            E.q[e] = qnew[i];
-            E.volume[e] = Vnew[i];
-            E.vbar[e] = VB[i];
-            if (!std::isfinite(E.pressure[e] + qnew[i] + E.energy[e]) && bad < 0) {
-                bad = e;
-                bad_kind = kNotFinite;
-            }
-            // nodal_pressure: the EOS pressure enters the forces in nodal_pressure_pass.
-            const double P = (avg ? 0.0 : E.pressure[e]) + qnew[i];
-            const double sxx = E.s[0][e] - P, syy = E.s[1][e] - P, szz = E.s[2][e] - P;
-            const double sxy = E.s[3][e], syz = E.s[4][e], szx = E.s[5][e];
-            double* f = E.corner_force.data() + 12 * e;
+            plastic_work[i] += wp[i] * inv_rho; // J/kg, as the heating below
+            temperature[i] += heat * wp[i] * inv_rho;
+            q[i] = qnew[i];
+            volume[i] = Vnew[i];
+            vbar[i] = VB[i];
+            // nodal_pressure: the EOS pressure enters the forces in nodal_pressure_pass (p_weight
+            // 0; a factor rather than a branch on avg, so that the loop vectorises; 1 P + q = P +
+            // q).
+            const double P = p_weight * pressure[i] + qnew[i];
+            const double sxx = s0[i] - P, syy = s1[i] - P, szz = s2[i] - P;
+            const double sxy = s3[i], syz = s4[i], szx = s5[i];
             constexpr double kSixth = -1.0 / 6.0; // f_a = -V sigma grad N_a = -sigma C_a / 6
             for (int a = 0; a < 4; ++a) {
                 const double cx = cof[3 * a][i], cy = cof[3 * a + 1][i], cz = cof[3 * a + 2][i];
-                f[3 * a + 0] = kSixth * (sxx * cx + sxy * cy + szx * cz);
-                f[3 * a + 1] = kSixth * (sxy * cx + syy * cy + syz * cz);
-                f[3 * a + 2] = kSixth * (szx * cx + syz * cy + szz * cz);
+                fl[3 * a + 0][i] = kSixth * (sxx * cx + sxy * cy + szx * cz);
+                fl[3 * a + 1][i] = kSixth * (sxy * cx + syy * cy + syz * cz);
+                fl[3 * a + 2][i] = kSixth * (szx * cx + syz * cy + szz * cz);
             }
-            const double c = E.sound_speed[e];
+            const double c = snd[i];
             const double cL2 = c * c + four_thirds_G * inv_rho;
             const double trD = D[0][i] + D[1][i] + D[2][i];
             const double Q = physics::viscosity_speed(visc, h[i], c, trD);
-            const double den = Q + std::sqrt(Q * Q + cL2); // dt_e = h / den
-            ie += E.mass[e] * E.energy[e];
-            if (fail.enabled && !E.failure_cause[e]) {
+            den[i] = Q + std::sqrt(Q * Q + cL2); // dt_e = h / den
+        };
+        if (all_alive) {
+#pragma omp simd
+            for (std::int32_t i = 0; i < n; ++i)
+                finish(i);
+        } else {
+            for (std::int32_t i = 0; i < n; ++i)
+                if (alive[i])
+                    finish(i);
+        }
+        for (std::int32_t i = 0; i < n; ++i)
+            if (alive[i])
+                for (int r = 0; r < 12; ++r)
+                    corner_force[12 * i + r] = fl[r][i];
+        if (fail.enabled) {
+            for (std::int32_t i = 0; i < n; ++i) {
+                const std::int64_t e = ch.begin + i;
+                if (!E.alive[e] || E.failure_cause[e])
+                    continue;
                 physics::FailureInput in;
                 in.P = E.pressure[e];
                 for (int k = 0; k < 6; ++k)
                     in.s[k] = E.s[k][e];
                 in.eps_p = E.eps_p[e];
                 in.d_eps_p = E.eps_p[e] - ep_old[i];
+                const double trD = D[0][i] + D[1][i] + D[2][i];
                 const double tr3 = trD / 3.0;
                 const double d0 = D[0][i] - tr3, d1 = D[1][i] - tr3, d2 = D[2][i] - tr3;
                 in.eps_dot =
@@ -855,18 +924,35 @@ void Solver::element_pass() {
                 in.dt = dt;
                 auto cause = physics::evaluate_failure(fail, in, E.damage[e], E.tuler_butcher[e]);
                 if (!cause && distortion_fails &&
-                    model_.courant * (h[i] / den) < fail.dt_ratio * dt_initial_)
+                    model_.courant * (h[i] / den[i]) < fail.dt_ratio * dt_initial_)
                     cause = physics::kDistortion;
                 if (cause) {
                     E.failure_cause[e] = cause;
                     ++nfailed;
                 }
             }
+        }
+        // The time-step minimum over h / den compared as h den_min < h_min den (h, den > 0): one
+        // division per chunk instead of one per element.
+        double ie = 0.0, wpl = 0.0, wvi = 0.0, h_min = std::numeric_limits<double>::infinity(),
+               den_min = 1.0;
+        std::int64_t argmin = -1;
+        for (std::int32_t i = 0; i < n; ++i) {
+            const std::int64_t e = ch.begin + i;
+            if (!E.alive[e])
+                continue;
+            wvi -= q_avg[i] * dV[i];
+            wpl += wp[i] * Vmid[i];
+            ie += E.mass[e] * E.energy[e];
+            if (!std::isfinite(E.pressure[e] + qnew[i] + E.energy[e]) && bad < 0) {
+                bad = e;
+                bad_kind = kNotFinite;
+            }
             if (E.failure_cause[e])
                 continue; // converted after the pass: not in the time-step minimum
-            if (h[i] * den_min < h_min * den) {
+            if (h[i] * den_min < h_min * den[i]) {
                 h_min = h[i];
-                den_min = den;
+                den_min = den[i];
                 argmin = e;
             }
         }

@@ -13,13 +13,17 @@ struct ViscosityParams {
     double quadratic = 1.5; ///< C_quad, -
 };
 
+// Both compute the compressive value unconditionally and select it (the same bits as a branch): a
+// loop over elements then if-converts to vector selects without masked loads of the coefficients.
 inline double bulk_viscosity(const ViscosityParams& v, double rho, double h, double c, double trD) {
-    return trD < 0.0 ? rho * h * (v.quadratic * h * trD * trD - v.linear * c * trD) : 0.0;
+    const double q = rho * h * (v.quadratic * h * trD * trD - v.linear * c * trD);
+    return trD < 0.0 ? q : 0.0;
 }
 
 /// The viscosity's contribution Q (m/s) to the time-step denominator.
 inline double viscosity_speed(const ViscosityParams& v, double h, double c, double trD) {
-    return trD < 0.0 ? v.linear * c - v.quadratic * h * trD : 0.0;
+    const double Q = v.linear * c - v.quadratic * h * trD;
+    return trD < 0.0 ? Q : 0.0;
 }
 
 } // namespace r3d::physics
