@@ -515,6 +515,13 @@ Solver::NodeSums Solver::node_pass() const {
                 }
                 continue;
             }
+            // The corner forces of the node 4 ahead, prefetched: they lie in some 8 elements' rows
+            // in up to 4 places of corner_force (the element order's rows and planes), which no
+            // hardware prefetcher follows. The node pass took 20-25 % less time on fom_block;
+            // 2, 8 and 16 ahead gained less (benchmarks/RESULTS.md, branch vec15).
+            if (a + 4 < a1)
+                for (auto i = csr_offset_[a + 4]; i < csr_offset_[a + 5]; ++i)
+                    __builtin_prefetch(cf + 3 * static_cast<std::int64_t>(csr_entry_[i]));
             // Equation (2): gather f^n from the corner forces in fixed (element) order.
             double fx = 0.0, fy = 0.0, fz = 0.0;
             for (auto i = csr_offset_[a]; i < csr_offset_[a + 1]; ++i) {
