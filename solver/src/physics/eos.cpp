@@ -109,17 +109,24 @@ bool MieGruneisenEos::evaluate_affine(std::span<const double> rho, std::span<con
     // with slope b rho0: dc^2/de = b + G^2 / rho^2.
     const SteinbergConstants k(p_);
     const double rho0 = k.rho0, inv_rho0 = k.inv_rho0, g0 = k.g0, b = k.b;
-    for (std::size_t i = 0; i < rho.size(); ++i) {
-        const double inv_rho = 1.0 / rho[i];
-        const double mu = (rho[i] - rho0) * inv_rho0; // exact rho - rho0 (Sterbenz), mu(rho0) = 0
-        const double E = rho0 * e[i];
+    // Raw pointers and `omp simd` (the outputs do not overlap the inputs): the loop vectorises,
+    // with both branches of steinberg_p computed and selected (the same bits as the branch).
+    const double *const rr = rho.data(), *const ee = e.data();
+    double *const pp = p.data(), *const gg = dpde.data(), *const cc = c2.data(),
+                  *const dd = dc2de.data();
+    const std::size_t n = rho.size();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+        const double inv_rho = 1.0 / rr[i];
+        const double mu = (rr[i] - rho0) * inv_rho0; // exact rho - rho0 (Sterbenz), mu(rho0) = 0
+        const double E = rho0 * ee[i];
         double P = 0.0, dPdmu = 0.0;
         steinberg_p(k, mu, E, P, dPdmu);
         const double G = rho0 * (g0 + b * mu), ir2 = inv_rho * inv_rho;
-        p[i] = P;
-        dpde[i] = G;
-        c2[i] = dPdmu * inv_rho0 + P * ir2 * G;
-        dc2de[i] = b + G * G * ir2;
+        pp[i] = P;
+        gg[i] = G;
+        cc[i] = dPdmu * inv_rho0 + P * ir2 * G;
+        dd[i] = b + G * G * ir2;
     }
     return true;
 }
