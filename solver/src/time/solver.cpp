@@ -517,8 +517,8 @@ Solver::NodeSums Solver::node_pass() const {
             }
             // The corner forces of the node 4 ahead, prefetched: they lie in some 8 elements' rows
             // in up to 4 places of corner_force (the element order's rows and planes), which no
-            // hardware prefetcher follows. The node pass took 20-25 % less time on fom_block;
-            // 2, 8 and 16 ahead gained less (benchmarks/RESULTS.md, branch vec15).
+            // hardware prefetcher follows. The node pass took 20-25 % less time on fom_block (2 and
+            // 8 ahead about as much, 16 less; benchmarks/RESULTS.md, branch vec15).
             if (a + 4 < a1)
                 for (auto i = csr_offset_[a + 4]; i < csr_offset_[a + 5]; ++i)
                     __builtin_prefetch(cf + 3 * static_cast<std::int64_t>(csr_entry_[i]));
