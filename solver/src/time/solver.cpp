@@ -103,6 +103,21 @@ void chunk_geometry(std::int32_t n, double half_dt, const double* __restrict cx,
     }
 }
 
+/// f(i) for the alive elements i < n of a chunk: a vector loop when all are alive (f's iterations
+/// are independent), else per element.
+template <class F>
+void for_alive(std::int32_t n, bool all_alive, const std::uint8_t* alive, const F& f) {
+    if (all_alive) {
+#pragma omp simd
+        for (std::int32_t i = 0; i < n; ++i)
+            f(i);
+    } else {
+        for (std::int32_t i = 0; i < n; ++i)
+            if (alive[i])
+                f(i);
+    }
+}
+
 /// The corner coordinates of element e of the mesh as it was read.
 void mesh_corners(const mesh::TetMesh& m, std::size_t e, double x[4], double y[4], double z[4]) {
     for (int a = 0; a < 4; ++a) {
@@ -724,6 +739,19 @@ void Solver::element_pass() {
                 derive(i);
             }
         } else {
+            // An inverted element (or a non-positive averaged volume) fails by distortion when
+            // its material allows it; otherwise the first one stops the run after the pass.
+            const auto inverted = [&](std::int64_t e) {
+                if (distortion_fails) {
+                    if (!E.failure_cause[e]) {
+                        E.failure_cause[e] = physics::kDistortion;
+                        ++nfailed;
+                    }
+                } else if (bad < 0) {
+                    bad = e;
+                    bad_kind = kInverted;
+                }
+            };
             for (std::int32_t i = 0; i < n; ++i) {
                 const std::int64_t e = ch.begin + i;
                 ep_old[i] = E.eps_p[e];
@@ -747,15 +775,7 @@ void Solver::element_pass() {
                 }
                 sD_old[i] = s_dot_d(i); // with D before an inverted element's reset below
                 if (!(vnew_g[i] > 0.0) || !(vmid_g[i] > 0.0)) {
-                    if (distortion_fails) {
-                        if (!E.failure_cause[e]) {
-                            E.failure_cause[e] = physics::kDistortion;
-                            ++nfailed;
-                        }
-                    } else if (bad < 0) {
-                        bad = e;
-                        bad_kind = kInverted;
-                    }
+                    inverted(e);
                     // Keep the arithmetic finite; the step is abandoned after the pass.
                     Vnew[i] = E.volume[e];
                     Vmid[i] = E.volume[e];
@@ -778,15 +798,7 @@ void Solver::element_pass() {
                             (J[conn[4 * e]] + J[conn[4 * e + 1]] + J[conn[4 * e + 2]] +
                              J[conn[4 * e + 3]]);
                     if (!(VB[i] > 0.0)) {
-                        if (distortion_fails) {
-                            if (!E.failure_cause[e]) {
-                                E.failure_cause[e] = physics::kDistortion;
-                                ++nfailed;
-                            }
-                        } else if (bad < 0) {
-                            bad = e;
-                            bad_kind = kInverted;
-                        }
+                        inverted(e);
                         VB[i] = E.vbar[e];
                     }
                 }
@@ -837,15 +849,8 @@ void Solver::element_pass() {
             energy[i] = e_new + (Wc[i] - 0.5 * (de_scheme[i] + dE)) * inv_m[i];
             de_scheme[i] = dE;
         };
-        if (all_alive) {
-#pragma omp simd
-            for (std::int32_t i = 0; i < n; ++i)
-                correct(i);
-        } else {
-            for (std::int32_t i = 0; i < n; ++i)
-                if (alive[i]) // else a particle now: its energy went with it
-                    correct(i);
-        }
+        for_alive(n, all_alive, alive,
+                  correct); // a converted one is a particle now, with its energy
         if (affine) {
             for (std::int32_t i = 0; i < n; ++i) {
                 const std::int64_t e = ch.begin + i;
@@ -896,15 +901,7 @@ void Solver::element_pass() {
             const double Q = physics::viscosity_speed(visc, h[i], c, trD);
             den[i] = Q + std::sqrt(Q * Q + cL2); // dt_e = h / den
         };
-        if (all_alive) {
-#pragma omp simd
-            for (std::int32_t i = 0; i < n; ++i)
-                finish(i);
-        } else {
-            for (std::int32_t i = 0; i < n; ++i)
-                if (alive[i])
-                    finish(i);
-        }
+        for_alive(n, all_alive, alive, finish);
         for (std::int32_t i = 0; i < n; ++i)
             if (alive[i])
                 for (int r = 0; r < 12; ++r)
