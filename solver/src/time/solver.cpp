@@ -849,8 +849,7 @@ void Solver::element_pass() {
             energy[i] = e_new + (Wc[i] - 0.5 * (de_scheme[i] + dE)) * inv_m[i];
             de_scheme[i] = dE;
         };
-        for_alive(n, all_alive, alive,
-                  correct); // a converted one is a particle now, with its energy
+        for_alive(n, all_alive, alive, correct); // a converted one took its energy with it
         if (affine) {
             for (std::int32_t i = 0; i < n; ++i) {
                 const std::int64_t e = ch.begin + i;
@@ -882,9 +881,8 @@ void Solver::element_pass() {
             q[i] = qnew[i];
             volume[i] = Vnew[i];
             vbar[i] = VB[i];
-            // nodal_pressure: the EOS pressure enters the forces in nodal_pressure_pass (p_weight
-            // 0; a factor rather than a branch on avg, so that the loop vectorises; 1 P + q = P +
-            // q).
+            // P + q in the forces; nodal_pressure adds the EOS pressure in nodal_pressure_pass
+            // (p_weight 0). A factor, not a branch on avg, so that the loop vectorises (1 P = P).
             const double P = p_weight * pressure[i] + qnew[i];
             const double sxx = s0[i] - P, syy = s1[i] - P, szz = s2[i] - P;
             const double sxy = s3[i], syz = s4[i], szx = s5[i];
