@@ -384,9 +384,9 @@ void JohnsonCookStrength::update_block(const DeviatoricBatch& b, double dt, std:
     // of these loops round differently, so an element's last bits depend on its place among the
     // block's returns, within the stop below: test_strength.cpp's JohnsonCookBatch... test. The
     // blocks are fixed by the mesh's chunks, so runs stay reproducible on any thread count.)
-    // A round is one branch-free loop over
-    // the returns still iterating, which sit at the front of the r_ arrays (vector lanes), then a
-    // scalar one that finishes the converged returns and moves the others up.
+    // A round is one branch-free loop over the returns still iterating, which sit at the front of
+    // the r_ arrays (vector lanes), then a scalar one that finishes the converged returns and
+    // moves the others up.
     double r_lo[kJcBlock], r_hi[kJcBlock], r_next[kJcBlock];
     bool r_done[kJcBlock];
     for (std::size_t r = 0; r < nr; ++r) {

@@ -717,18 +717,15 @@ void Solver::element_pass() {
         };
         // Every element alive and none inverted (nearly every chunk): one vectorised loop for the
         // plain formulation; otherwise per element, with the rare cases.
-        int special = 0;
-#pragma omp simd reduction(| : special)
-        for (std::int32_t i = 0; i < n; ++i)
-            special |= static_cast<int>(!alive[i]) | static_cast<int>(!(vnew_g[i] > 0.0)) |
-                       static_cast<int>(!(vmid_g[i] > 0.0));
-        const bool all_alive = special == 0 || [&] {
-            for (std::int32_t i = 0; i < n; ++i)
-                if (!alive[i])
-                    return false;
-            return true;
-        }();
-        if (special == 0 && !avg) {
+        int any_dead = 0, any_inverted = 0;
+#pragma omp simd reduction(| : any_dead, any_inverted)
+        for (std::int32_t i = 0; i < n; ++i) {
+            any_dead |= static_cast<int>(!alive[i]);
+            any_inverted |=
+                static_cast<int>(!(vnew_g[i] > 0.0)) | static_cast<int>(!(vmid_g[i] > 0.0));
+        }
+        const bool all_alive = any_dead == 0;
+        if (all_alive && any_inverted == 0 && !avg) {
 #pragma omp simd
             for (std::int32_t i = 0; i < n; ++i) {
                 ep_old[i] = eps_p[i];
