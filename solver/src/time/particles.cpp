@@ -87,7 +87,6 @@ void ParticleSystem::reserve(std::size_t n) {
     key_.reserve(n);
     sorted_.reserve(n);
     skey_.reserve(n);
-    pw_.reserve(n);
     face_w_.reserve(6 * n);
     face_hit_.reserve(n);
     fx_.reserve(n);
@@ -104,7 +103,6 @@ void ParticleSystem::reserve(std::size_t n) {
     face_fx_.reserve(n);
     face_fy_.reserve(n);
     face_fz_.reserve(n);
-    sv_.reserve(4 * n);
     block_contacts_.reserve(n / kBlock + 1);
 }
 
@@ -130,6 +128,7 @@ void ParticleSystem::add(double x, double y, double z, double vx, double vy, dou
 
 void ParticleSystem::rebuilt() {
     grid_current_ = false;
+    lists_valid_ = false;
     m_min_ = 0.0;
     r_max_ = 0.0;
     for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -146,7 +145,7 @@ double ParticleSystem::stable_dt(const contact::DemParams& p) const {
 
 void ParticleSystem::build_grid() {
     const auto n = static_cast<std::int64_t>(s_.size());
-    cell_ = 2.0 * r_max_;
+    cell_ = grid_cell();
     {
         double lo[3] = {s_.x[0], s_.y[0], s_.z[0]}, hi[3] = {s_.x[0], s_.y[0], s_.z[0]};
         for (std::int64_t i = 1; i < n; ++i) {
@@ -188,13 +187,10 @@ void ParticleSystem::build_grid() {
                 cell_start_[c] = cell_start_[c - 1];
             cell_start_[0] = 0;
             sp_.resize(4 * n);
-            sv_.resize(4 * n);
             for (std::int64_t q = 0; q < n; ++q) {
                 const auto i = sorted_[q];
                 double* P = sp_.data() + 4 * q;
-                double* V = sv_.data() + 4 * q;
                 P[0] = s_.x[i], P[1] = s_.y[i], P[2] = s_.z[i], P[3] = s_.radius[i];
-                V[0] = s_.vx[i], V[1] = s_.vy[i], V[2] = s_.vz[i], V[3] = s_.mass[i];
             }
             grid_n_ = n;
             grid_current_ = true;
@@ -294,20 +290,139 @@ void ParticleSystem::build_grid() {
     // reads contiguous memory instead of one random access per array and candidate.
     skey_.resize(n);
     sp_.resize(4 * n);
-    sv_.resize(4 * n);
     for (std::int64_t q = 0; q < n; ++q) {
         const auto i = sorted_[q];
         skey_[q] = key_[i];
         double* P = sp_.data() + 4 * q;
-        double* V = sv_.data() + 4 * q;
         P[0] = s_.x[i], P[1] = s_.y[i], P[2] = s_.z[i], P[3] = s_.radius[i];
-        V[0] = s_.vx[i], V[1] = s_.vy[i], V[2] = s_.vz[i], V[3] = s_.mass[i];
     }
 }
 
 void ParticleSystem::ensure_grid() {
     if (!grid_current_)
         build_grid();
+}
+
+template <class F>
+void ParticleSystem::each_grid_candidate(std::int64_t i, F&& f) const {
+    if (dense_) {
+        const std::int64_t c = cell_of_[i];
+        const std::int64_t ci = c % nx_, cj = (c / nx_) % ny_, ck = c / (nx_ * ny_);
+        const std::int64_t i_lo = std::max<std::int64_t>(ci - 1, 0),
+                           i_hi = std::min(ci + 1, nx_ - 1);
+        for (std::int64_t k = std::max<std::int64_t>(ck - 1, 0); k <= std::min(ck + 1, nz_ - 1);
+             ++k)
+            for (std::int64_t j = std::max<std::int64_t>(cj - 1, 0); j <= std::min(cj + 1, ny_ - 1);
+                 ++j) {
+                const std::int64_t row = nx_ * (j + ny_ * k);
+                for (auto q = cell_start_[row + i_lo]; q < cell_start_[row + i_hi + 1]; ++q)
+                    f(q);
+            }
+        return;
+    }
+    // Sparse grid: three cells along z inside the bulk are one contiguous range.
+    const std::int64_t ci = unpack(key_[i], 0), cj = unpack(key_[i], 1), ck = unpack(key_[i], 2);
+    const bool z_in = ck - 1 >= blo_[2] && ck + 1 < blo_[2] + bn_[2];
+    for (std::int64_t di = -1; di <= 1; ++di)
+        for (std::int64_t dj = -1; dj <= 1; ++dj) {
+            const auto bi = ci + di - blo_[0], bj = cj + dj - blo_[1];
+            if (z_in && bi >= 0 && bi < bn_[0] && bj >= 0 && bj < bn_[1]) {
+                const auto c = (ck - 1 - blo_[2]) + bn_[2] * (bj + bn_[1] * bi);
+                for (auto q = bulk_start_[c]; q < bulk_start_[c + 3]; ++q)
+                    f(q);
+            } else {
+                for (std::int64_t dk = -1; dk <= 1; ++dk)
+                    each_in_cell(ci + di, cj + dj, ck + dk, f);
+            }
+        }
+}
+
+void ParticleSystem::gather_near(std::int64_t i, double reach,
+                                 std::vector<std::int32_t>& out) const {
+    out.clear();
+    const double xi = s_.x[i], yi = s_.y[i], zi = s_.z[i], ri = s_.radius[i] + reach;
+    each_grid_candidate(i, [&](std::int32_t q) {
+        const double* P = sp_.data() + 4 * static_cast<std::int64_t>(q);
+        const double dx = P[0] - xi, dy = P[1] - yi, dz = P[2] - zi, rc = ri + P[3];
+        if (dx * dx + dy * dy + dz * dz < rc * rc && sorted_[q] != i)
+            out.push_back(sorted_[q]);
+    });
+    std::sort(out.begin(), out.end());
+}
+
+void ParticleSystem::build_lists(double dt) {
+    const auto n = static_cast<std::int64_t>(s_.size());
+    const auto& s = s_;
+    double v2 = 0.0;
+    for (std::int64_t i = 0; i < n; ++i)
+        v2 = std::fmax(v2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    skin_ = std::clamp(kSkinSteps * std::sqrt(v2) * dt, 0.1 * r_max_, r_max_);
+    list_rmax_ = r_max_;
+    lists_valid_ = true;
+    if (!(cell_ >= grid_cell()))
+        grid_current_ = false;
+    ensure_grid();
+    xr_.assign(s.x.begin(), s.x.end());
+    yr_.assign(s.y.begin(), s.y.end());
+    zr_.assign(s.z.begin(), s.z.end());
+    const std::int64_t nblocks = (n + kBlock - 1) / kBlock;
+    lists_.resize(static_cast<std::size_t>(nblocks));
+    new_nb_.clear();
+    [[maybe_unused]] const bool par = nblocks >= kMinParallelBlocks;
+#ifdef R3D_HAVE_OPENMP
+#pragma omp parallel for schedule(static) if (par)
+#endif
+    for (std::int64_t b = 0; b < nblocks; ++b) {
+        auto& L = lists_[static_cast<std::size_t>(b)];
+        L.start.assign(1, 0);
+        L.nb.clear();
+        std::vector<std::int32_t> mine;
+        for (std::int64_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+            gather_near(i, skin_, mine);
+            L.nb.insert(L.nb.end(), mine.begin(), mine.end());
+            L.start.push_back(static_cast<std::int32_t>(L.nb.size()));
+        }
+    }
+    n_built_ = n_inserted_ = n;
+    max_move_ = 0.0;
+    ++list_builds_;
+}
+
+void ParticleSystem::insert_new() {
+    const auto n = static_cast<std::int64_t>(s_.size());
+    const auto& s = s_;
+    // The grid of the current positions (cells >= 2 r_max + 2 skin) holds every pair within
+    // r_k + r_j + 1.5 skin. A partner moves at most skin/2 from its build (or insertion)
+    // position until the next build, and k as well, so a pair left out cannot touch before it.
+    if (!(cell_ >= grid_cell()))
+        grid_current_ = false;
+    ensure_grid();
+    std::vector<std::int32_t> mine;
+    for (std::int64_t k = n_inserted_; k < n; ++k) {
+        gather_near(k, 1.5 * skin_, mine);
+        // Partners among the particles added since the build but after k are listed by their
+        // own insertion (below, as they come); those before k list k now (k is the largest).
+        std::erase_if(mine, [&](std::int32_t j) { return j > k; });
+        for (const std::int32_t j : mine)
+            if (j >= n_built_)
+                new_nb_[static_cast<std::size_t>(j - n_built_)].push_back(
+                    static_cast<std::int32_t>(k));
+        new_nb_.push_back(mine);
+        xr_.push_back(s.x[k]);
+        yr_.push_back(s.y[k]);
+        zr_.push_back(s.z[k]);
+    }
+    n_inserted_ = n;
+}
+
+void ParticleSystem::update_lists(double dt) {
+    const auto n = static_cast<std::int64_t>(s_.size());
+    const std::int64_t added = n - n_built_;
+    if (!lists_valid_ || max_move_ > 0.5 * skin_ || r_max_ > list_rmax_ ||
+        added > std::max<std::int64_t>(1024, n_built_ / 4))
+        build_lists(dt);
+    else if (n_inserted_ < n)
+        insert_new();
 }
 
 double ParticleSystem::step(double dt, double dt_avg, double t_next,
@@ -320,17 +435,14 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
     auto& s = s_;
     const bool dem = p.stiffness > 0.0;
     if (dem)
-        ensure_grid();
+        update_lists(dt);
     fx_.assign(n, 0.0);
     fy_.assign(n, 0.0);
     fz_.assign(n, 0.0);
-    if (dem && !dense_)
-        pw_.resize(n);
     const std::int64_t nblocks = (n + kBlock - 1) / kBlock;
     block_work_.assign(nblocks, 0.0);
     block_contacts_.assign(nblocks, 0);
     const double zeta = p.damping_ratio();
-    const double inv = dem ? 1.0 / cell_ : 0.0;
     wall_offset_.resize(walls.size()); // n . p(t^n) of each wall plane (no allocation after the
     for (std::size_t wi = 0; wi < walls.size(); ++wi) { // first step: the wall list is fixed)
         const auto& w = walls[wi];
@@ -340,6 +452,70 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
         wall_offset_[wi] = off;
     }
     [[maybe_unused]] const bool go_parallel = nblocks >= kMinParallelBlocks;
+    // The pair force of i with j (x^n, v^{n-1/2}): true if they touch.
+    const auto pair_force = [&](std::int64_t i, std::int64_t j, double f[3]) {
+        const double d[3] = {s.x[j] - s.x[i], s.y[j] - s.y[i], s.z[j] - s.z[i]};
+        const double rs = s.radius[i] + s.radius[j];
+        if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rs * rs))
+            return false; // (dem_force's own test, first)
+        const double vr[3] = {s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], s.vz[j] - s.vz[i]};
+        const double mi = s.mass[i], mj = s.mass[j];
+        return contact::dem_force(d, vr, rs, mi * mj / (mi + mj), zeta, p, dt, f);
+    };
+    if (dem) {
+        // Pass 1: each particle's pair forces over its list, partners in increasing index.
+#ifdef R3D_HAVE_OPENMP
+#pragma omp parallel for schedule(static) if (go_parallel)
+#endif
+        for (std::int64_t b = 0; b < nblocks; ++b) {
+            std::int64_t nc = 0;
+            for (std::int64_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+                const bool built = i < n_built_;
+                const std::int32_t* l;
+                std::int64_t ln;
+                if (built) {
+                    const auto& L = lists_[static_cast<std::size_t>(b)];
+                    const auto a0 = L.start[static_cast<std::size_t>(i - b * kBlock)];
+                    l = L.nb.data() + a0;
+                    ln = L.start[static_cast<std::size_t>(i - b * kBlock) + 1] - a0;
+                } else {
+                    const auto& v = new_nb_[static_cast<std::size_t>(i - n_built_)];
+                    l = v.data();
+                    ln = static_cast<std::int64_t>(v.size());
+                }
+                double F[3] = {0.0, 0.0, 0.0};
+                for (std::int64_t q = 0; q < ln; ++q) {
+                    const std::int64_t j = l[q];
+                    double f[3];
+                    if (pair_force(i, j, f)) {
+                        F[0] += f[0];
+                        F[1] += f[1];
+                        F[2] += f[2];
+                        // Each pair once: a built particle's partner of an added one is in the
+                        // added one's list only.
+                        nc += j > i || (!built && j < n_built_);
+                    }
+                }
+                fx_[i] = F[0];
+                fy_[i] = F[1];
+                fz_[i] = F[2];
+            }
+            block_contacts_[b] = nc;
+        }
+        // Pass 2 (serial): the built particles' partners added since the build, in increasing
+        // index after their own lists (F_jk = -F_kj bit for bit).
+        for (std::int64_t k = n_built_; k < n; ++k)
+            for (const std::int32_t j : new_nb_[static_cast<std::size_t>(k - n_built_)]) {
+                if (j >= n_built_)
+                    break; // ascending: the rest are added ones, which sum their own
+                double f[3];
+                if (pair_force(k, j, f)) {
+                    fx_[j] -= f[0];
+                    fy_[j] -= f[1];
+                    fz_[j] -= f[2];
+                }
+            }
+    }
 #ifdef R3D_HAVE_OPENMP
 #pragma omp parallel for schedule(static) if (go_parallel)
 #endif
@@ -347,94 +523,11 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
         const std::int64_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
         double work = 0.0;
         std::int64_t nc = 0;
-        for (std::int64_t qi = i0; qi < i1; ++qi) {
-            // With a grid: particles in the grid's order (dense: cell order, contiguous
-            // neighbours; hashed: bucket order, so the particles of a cell follow each other and
-            // share their 27 cell look-ups in cache); without one, index order.
-            const bool sorted = dem;
-            const std::int64_t i = sorted ? sorted_[qi] : qi;
-            double F[3] = {0.0, 0.0, 0.0};
-            // The sorted copies are contiguous in qi (the same values as s_[i]).
-            const double* Pi = sorted ? sp_.data() + 4 * qi : nullptr;
-            const double* Vi = sorted ? sv_.data() + 4 * qi : nullptr;
-            const double xi = sorted ? Pi[0] : s.x[i], yi = sorted ? Pi[1] : s.y[i],
-                         zi = sorted ? Pi[2] : s.z[i];
-            const double vxi = sorted ? Vi[0] : s.vx[i], vyi = sorted ? Vi[1] : s.vy[i],
-                         vzi = sorted ? Vi[2] : s.vz[i];
-            const double mi = sorted ? Vi[3] : s.mass[i], ri = sorted ? Pi[3] : s.radius[i];
-            if (dem && dense_) {
-                const std::int64_t c = cell_of_[i];
-                const std::int64_t ci = c % nx_, cj = (c / nx_) % ny_, ck = c / (nx_ * ny_);
-                const std::int64_t i_lo = std::max<std::int64_t>(ci - 1, 0),
-                                   i_hi = std::min(ci + 1, nx_ - 1);
-                for (std::int64_t dk = std::max<std::int64_t>(ck - 1, 0);
-                     dk <= std::min(ck + 1, nz_ - 1); ++dk)
-                    for (std::int64_t dj = std::max<std::int64_t>(cj - 1, 0);
-                         dj <= std::min(cj + 1, ny_ - 1); ++dj) {
-                        const std::int64_t row = nx_ * (dj + ny_ * dk);
-                        const auto q0 = cell_start_[row + i_lo], q1 = cell_start_[row + i_hi + 1];
-                        for (auto q = q0; q < q1; ++q) {
-                            const double* Pq = sp_.data() + 4 * static_cast<std::int64_t>(q);
-                            const double d[3] = {Pq[0] - xi, Pq[1] - yi, Pq[2] - zi};
-                            const double rs = ri + Pq[3];
-                            if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rs * rs) || q == qi)
-                                continue;
-                            const double* Vq = sv_.data() + 4 * static_cast<std::int64_t>(q);
-                            const double vr[3] = {Vq[0] - vxi, Vq[1] - vyi, Vq[2] - vzi};
-                            const double mj = Vq[3];
-                            const double meff = mi * mj / (mi + mj);
-                            double f[3];
-                            if (contact::dem_force(d, vr, rs, meff, zeta, p, dt, f)) {
-                                F[0] += f[0];
-                                F[1] += f[1];
-                                F[2] += f[2];
-                                if (sorted_[q] > i)
-                                    ++nc;
-                            }
-                        }
-                    }
-            } else if (dem) {
-                // The 27 cells in (di, dj, dk) order, each cell's particles in index order (as
-                // each_hashed_neighbour), reading the copies gathered in grid order; three cells
-                // along z inside the bulk are one contiguous range.
-                const auto ci = static_cast<std::int64_t>(std::floor(xi * inv));
-                const auto cj = static_cast<std::int64_t>(std::floor(yi * inv));
-                const auto ck = static_cast<std::int64_t>(std::floor(zi * inv));
-                auto pair = [&](std::int32_t q) {
-                    if (sorted_[q] == static_cast<std::int32_t>(i))
-                        return;
-                    const double* Pq = sp_.data() + 4 * static_cast<std::int64_t>(q);
-                    const double d[3] = {Pq[0] - xi, Pq[1] - yi, Pq[2] - zi};
-                    const double rs = ri + Pq[3];
-                    if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rs * rs))
-                        return; // (dem_force's own test, first)
-                    const double* Vq = sv_.data() + 4 * static_cast<std::int64_t>(q);
-                    const double vr[3] = {Vq[0] - vxi, Vq[1] - vyi, Vq[2] - vzi};
-                    const double mj = Vq[3];
-                    const double meff = mi * mj / (mi + mj);
-                    double f[3];
-                    if (contact::dem_force(d, vr, rs, meff, zeta, p, dt, f)) {
-                        F[0] += f[0];
-                        F[1] += f[1];
-                        F[2] += f[2];
-                        if (sorted_[q] > static_cast<std::int32_t>(i))
-                            ++nc;
-                    }
-                };
-                const bool z_in = ck - 1 >= blo_[2] && ck + 1 < blo_[2] + bn_[2];
-                for (std::int64_t di = -1; di <= 1; ++di)
-                    for (std::int64_t dj = -1; dj <= 1; ++dj) {
-                        const auto bi = ci + di - blo_[0], bj = cj + dj - blo_[1];
-                        if (z_in && bi >= 0 && bi < bn_[0] && bj >= 0 && bj < bn_[1]) {
-                            const auto c = (ck - 1 - blo_[2]) + bn_[2] * (bj + bn_[1] * bi);
-                            for (auto q = bulk_start_[c]; q < bulk_start_[c + 3]; ++q)
-                                pair(q);
-                        } else {
-                            for (std::int64_t dk = -1; dk <= 1; ++dk)
-                                each_in_cell(ci + di, cj + dj, ck + dk, pair);
-                        }
-                    }
-            }
+        for (std::int64_t i = i0; i < i1; ++i) {
+            double F[3] = {fx_[i], fy_[i], fz_[i]};
+            const double xi = s.x[i], yi = s.y[i], zi = s.z[i];
+            const double vxi = s.vx[i], vyi = s.vy[i], vzi = s.vz[i];
+            const double mi = s.mass[i], ri = s.radius[i];
             if (face_forces_) {
                 F[0] += face_fx_[i];
                 F[1] += face_fy_[i];
@@ -487,34 +580,21 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
             }
             const double dx = vx - vxi, dy = vy - vyi, dz = vz - vzi;
             const double wi = 0.5 * mi * (dx * (vxi + vx) + dy * (vyi + vy) + dz * (vzi + vz));
-            if (dem && !dense_)
-                pw_[i] = wi; // summed in index order below (the order of the work's bits)
-            else
-                work += wi;
+            work += wi;
             fx_[i] = vx;
             fy_[i] = vy;
             fz_[i] = vz;
         }
         block_work_[b] = work;
-        block_contacts_[b] = nc;
-    }
-    if (dem && !dense_) {
-        // Hashed grid: the work summed per block of particle indices, in index order.
-#ifdef R3D_HAVE_OPENMP
-#pragma omp parallel for schedule(static) if (go_parallel)
-#endif
-        for (std::int64_t b = 0; b < nblocks; ++b) {
-            double work = 0.0;
-            for (std::int64_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
-                work += pw_[i];
-            block_work_[b] = work;
-        }
+        block_contacts_[b] += nc;
     }
     // Commit after all forces were gathered from the old state (element-wise: any split gives
     // the same bits).
     grid_current_ = false;
+    double move2 = 0.0; // the largest squared move since the lists' build (or insertion)
+    const bool track = dem && lists_valid_;
 #ifdef R3D_HAVE_OPENMP
-#pragma omp parallel for schedule(static) if (go_parallel)
+#pragma omp parallel for schedule(static) if (go_parallel) reduction(max : move2)
 #endif
     for (std::int64_t i = 0; i < n; ++i) {
         s.vx[i] = fx_[i];
@@ -523,7 +603,12 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
         s.x[i] += dt * fx_[i];
         s.y[i] += dt * fy_[i];
         s.z[i] += dt * fz_[i];
+        if (track) {
+            const double dx = s.x[i] - xr_[i], dy = s.y[i] - yr_[i], dz = s.z[i] - zr_[i];
+            move2 = std::fmax(move2, dx * dx + dy * dy + dz * dz);
+        }
     }
+    max_move_ = std::sqrt(move2);
     face_forces_ = false;
     double work = 0.0;
     for (std::int64_t b = 0; b < nblocks; ++b) {

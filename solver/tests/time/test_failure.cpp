@@ -288,6 +288,101 @@ TEST(Particles, CellListMatchesBruteForce) {
     EXPECT_LT(worst, 1e-12 * scale);
 }
 
+// The Verlet lists over many steps, with particles added between steps (as conversions do) and
+// rebuilds (moves beyond the skin, a larger particle), give bit for bit the all-pairs sum in
+// increasing partner index, on 1 and 2 threads: the forces do not depend on when the lists were
+// built.
+TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 0.02), v(-5.0, 5.0), rr(0.3e-3, 0.6e-3),
+        um(0.5, 2.0);
+    struct Add {
+        double x, y, z, vx, vy, vz, m, r;
+    };
+    std::vector<std::vector<Add>> adds(40);
+    for (std::size_t s = 0; s < adds.size(); ++s) {
+        const int k = s == 0 ? 4000 : (s % 3 == 0 ? 60 : 0);
+        for (int i = 0; i < k; ++i)
+            adds[s].push_back(
+                {u(rng) - 0.01, u(rng), u(rng), v(rng), v(rng), v(rng), 1e-6 * um(rng), rr(rng)});
+        if (s == 25) // larger than every particle so far: the lists are rebuilt
+            adds[s].push_back({0.0, 0.01, 0.01, 0.0, 0.0, 0.0, 4e-6, 0.9e-3});
+    }
+    contact::DemParams p{.stiffness = 1e5, .restitution = 0.5, .friction = 0.3, .soft = true};
+    const double dt = 2e-6, zeta = p.damping_ratio();
+    // Reference: all pairs, partners in increasing index.
+    time::ParticleState R;
+    std::int64_t ref_pairs = 0;
+    for (const auto& batch : adds) {
+        for (const auto& a : batch) {
+            for (auto* w : {&R.x, &R.y, &R.z, &R.vx, &R.vy, &R.vz, &R.mass, &R.radius})
+                w->push_back(0.0);
+            const auto i = R.x.size() - 1;
+            R.x[i] = a.x, R.y[i] = a.y, R.z[i] = a.z, R.vx[i] = a.vx, R.vy[i] = a.vy,
+            R.vz[i] = a.vz, R.mass[i] = a.m, R.radius[i] = a.r;
+        }
+        const auto n = R.x.size();
+        std::vector<double> nvx(n), nvy(n), nvz(n);
+        ref_pairs = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            double F[3] = {0.0, 0.0, 0.0};
+            for (std::size_t j = 0; j < n; ++j) {
+                if (j == i)
+                    continue;
+                const double d[3] = {R.x[j] - R.x[i], R.y[j] - R.y[i], R.z[j] - R.z[i]};
+                const double rs = R.radius[i] + R.radius[j];
+                if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rs * rs))
+                    continue;
+                const double vr[3] = {R.vx[j] - R.vx[i], R.vy[j] - R.vy[i], R.vz[j] - R.vz[i]};
+                double f[3];
+                if (contact::dem_force(d, vr, rs, R.mass[i] * R.mass[j] / (R.mass[i] + R.mass[j]),
+                                       zeta, p, dt, f)) {
+                    F[0] += f[0], F[1] += f[1], F[2] += f[2];
+                    ref_pairs += j > i;
+                }
+            }
+            const double sc = dt / R.mass[i];
+            nvx[i] = R.vx[i] + sc * F[0], nvy[i] = R.vy[i] + sc * F[1],
+            nvz[i] = R.vz[i] + sc * F[2];
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            R.vx[i] = nvx[i], R.vy[i] = nvy[i], R.vz[i] = nvz[i];
+            R.x[i] += dt * nvx[i], R.y[i] += dt * nvy[i], R.z[i] += dt * nvz[i];
+        }
+    }
+    for (const int threads : {1, 2}) {
+        time::set_threads(threads);
+        time::ParticleSystem P;
+        std::int64_t pairs = 0;
+        for (const auto& batch : adds) {
+            for (const auto& a : batch)
+                P.add(a.x, a.y, a.z, a.vx, a.vy, a.vz, a.m, a.r, 0.0, 0, 0);
+            P.step(dt, dt, dt, {}, p);
+            pairs = P.contacts();
+        }
+        const auto& s = P.state();
+        const auto n = s.x.size();
+        std::printf("[ measured ] Verlet lists, %d thread(s): %zu particles, %zu steps, %lld list "
+                    "builds, %lld pairs in contact at the last step (all pairs: %lld)\n",
+                    threads, n, adds.size(), static_cast<long long>(P.list_builds()),
+                    static_cast<long long>(pairs), static_cast<long long>(ref_pairs));
+        EXPECT_GE(P.list_builds(), 4);
+        EXPECT_LE(P.list_builds(), 30);
+        EXPECT_GT(pairs, 100);
+        EXPECT_EQ(pairs, ref_pairs);
+        for (const auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz}) {
+            const auto* b = a == &s.x    ? &R.x
+                            : a == &s.y  ? &R.y
+                            : a == &s.z  ? &R.z
+                            : a == &s.vx ? &R.vx
+                            : a == &s.vy ? &R.vy
+                                         : &R.vz;
+            EXPECT_EQ(std::memcmp(a->data(), b->data(), n * sizeof(double)), 0);
+        }
+    }
+    time::set_threads(0);
+}
+
 // Sphere on a triangle of (heavy) mesh nodes: momentum goes exactly to the nodes.
 TEST(Particles, TriangleContactExchangesMomentumExactly) {
     const std::vector<double> x{0, 1e-2, 0}, y{0, 0, 1e-2}, z{0, 0, 0}, vx(3, 0.0), vy(3, 0.0),

@@ -4,7 +4,19 @@
 // Leap-frog like the nodes: positions at t^n, velocities at t^{n-1/2}. One step (dt from t^n):
 //   F_i = sum_j F_ij (contact law of contact/particle_contact.hpp with x^n, v^{n-1/2}) + walls;
 //   v^{n+1/2} = v^{n-1/2} + dt_avg F/m;  x^{n+1} = x^n + dt v^{n+1/2}.
-// Neighbour search: a uniform grid of cells of edge 2 r_max over the particles' bounding box,
+// Pair search (step): Verlet lists. Each particle lists the particles within r_i + r_j + skin of
+// it (a hashed grid of cells 2 r_max + 2 skin over the particles' positions at the build,
+// sorted by cell key); the lists are rebuilt only when some particle has moved more than skin/2
+// since, when the particles were replaced, or when a new particle is larger than the build's
+// r_max. A particle added since the build (a conversion) gets its own list at the next step (the
+// pairs within r_k + r_j + 1.5 skin at that moment: the build's grid for the older particles,
+// a hash of the added ones for those), so a pair left out can never touch before the next
+// rebuild. Skin = clamp(20 v_max dt, 0.1 r_max, r_max) at the build. The lists are supersets of
+// the pairs in contact and every particle sums its pair forces in increasing partner index (the
+// older particles' partners added since the build are added after their lists, in increasing
+// index: the same order), so the forces do not depend on when the lists were built: a restart,
+// the thread count and the rebuild schedule give the same bits.
+// Face search: a uniform grid of cells of edge 2 r_max over the particles' bounding box,
 // filled by a counting sort (stable, O(N)), the particle data gathered in cell order; each
 // particle gathers the forces of the particles in its 27 neighbour cells (9 contiguous row
 // ranges). When the bounding box is too large for a dense grid (a few particles flying far
@@ -12,10 +24,8 @@
 // 0.5-99.5 % quantile box) a dense z-fastest array and the others hashed into 2^k >= 2 N_out
 // buckets (collisions filtered by comparing the cell key); each particle visits its 27 cells in
 // a fixed order and each cell's particles in index order, so its force is summed in the same
-// order as with a hash of all cells. Either way the pass is O(N), needs no atomics, and the force
-// on i is summed in a fixed order (bitwise identical for any number of threads). F_ij = -F_ji bit
-// for bit (see dem_force). The grid is built once per state: the face search and the step of a
-// cycle (same x^n, v^{n-1/2}) share it.
+// order as with a hash of all cells. The grid is built once per state (the face search and the
+// face-radius limits of a conversion share it). F_ij = -F_ji bit for bit (see dem_force).
 // Kinetic energy K = 1/2 sum m v.v of the stored velocities; the work of the contact forces is
 // booked per particle as m dv . (v_old + v_new)/2, so K - W changes only by round-off and W is
 // what the contacts exchanged (after the last contact ends: minus the dissipated energy).
@@ -80,7 +90,7 @@ public:
     /// k = 0 or no particles.
     double stable_dt(const contact::DemParams& p) const;
     double min_mass() const { return m_min_; }
-    /// Smallest gap |x - x_j| - r_j to the particles indexed by the last step's grid (those that
+    /// Smallest gap |x - x_j| - r_j to the particles indexed by the last grid (those that
     /// existed then, at their current positions); +inf if none or no grid.
     double clearance(double x, double y, double z) const;
     double kinetic() const;  ///< 1/2 sum m v.v, J
@@ -91,12 +101,15 @@ public:
     /// Mutable state (checkpoint restore, tests): the grid is rebuilt at the next search.
     ParticleState& state() {
         grid_current_ = false;
+        lists_valid_ = false;
         return s_;
     }
     const ParticleState& state() const { return s_; }
     std::size_t size() const { return s_.size(); }
     /// Contacts found in the last step (pairs counted once).
     std::int64_t contacts() const { return contacts_; }
+    /// Verlet list builds so far (all particles' lists made anew), for tests and benchmarks.
+    std::int64_t list_builds() const { return list_builds_; }
 
 private:
     /// Calls f(j) for every particle j in the 27 hashed cells around (x, y, z), cells of size
@@ -109,6 +122,20 @@ private:
     void each_in_cell(std::int64_t i, std::int64_t j, std::int64_t k, F&& f) const;
 
     void build_grid();
+    /// Verlet lists: (re)builds them for all particles, or lists the particles added since.
+    void update_lists(double dt);
+    void build_lists(double dt);
+    void insert_new();
+    /// Calls f(q) for the grid positions q of the particles in the 27 cells around particle i's.
+    template <class F>
+    void each_grid_candidate(std::int64_t i, F&& f) const;
+    /// out = the particles j != i within r_i + r_j + reach of i (the current grid), ascending.
+    void gather_near(std::int64_t i, double reach, std::vector<std::int32_t>& out) const;
+    /// The grid's cell: 2 r_max, with Verlet lists 2 r_max + 2 skin (a particle added since the
+    /// lists' build finds its partners within r_k + r_j + 1.5 skin in the 27 cells around it).
+    double grid_cell() const { return 2.0 * r_max_ + (lists_valid_ ? 2.0 * skin_ : 0.0); }
+    /// Skin = this many steps of the fastest particle (clamped to [0.1, 1] r_max).
+    static constexpr double kSkinSteps = 20.0;
     /// build_grid() unless the grid is current: built since the particles last moved, were added
     /// or replaced (face_contact and step in one cycle search the same x^n and v^{n-1/2}, and the
     /// two searches of a conversion the same x^{n+1}), so every search sees the same grid as if
@@ -128,7 +155,6 @@ private:
     std::vector<std::int32_t> bucket_; ///< [nb + 1] starts
     std::vector<std::int32_t> sorted_; ///< particles by bucket (stable: index order)
     std::vector<std::int64_t> skey_;   ///< key_ in bucket order (hashed grid)
-    std::vector<double> pw_;           ///< work of each particle's contacts (hashed grid), J
     // Sparse grid (when the dense one would be too large): the bulk's cells [blo_, blo_ + bn_) on
     // the global origin as a dense z-fastest array (bulk_start_), the other cells hashed.
     std::int64_t blo_[3] = {0, 0, 0}, bn_[3] = {0, 0, 0};
@@ -144,23 +170,36 @@ private:
     std::vector<std::int64_t> block_contacts_;
     // Dense grid (when the particles' bounding box holds at most 4N + 64 cells): cells in
     // x-fastest order, particles sorted by cell with their data gathered contiguously and
-    // interleaved ({x, y, z, r} and {vx, vy, vz, m} per particle), so that the 3 cells of a row
-    // are one contiguous range (9 ranges per particle) and a candidate costs one cache access.
+    // interleaved ({x, y, z, r} per particle), so that the 3 cells of a row are one contiguous
+    // range (9 ranges per particle) and a candidate costs one cache access.
     bool dense_ = false;
     std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;
     double lo_[3] = {0.0, 0.0, 0.0};
     std::vector<std::int32_t> cell_start_; ///< [ncell + 1]
     std::vector<std::int32_t> cell_of_;    ///< per particle
-    std::vector<double> sp_, sv_;          ///< sorted copies, 4 per particle
+    std::vector<double> sp_;               ///< sorted copies, 4 per particle
     std::uint64_t mask_ = 0;
     std::int64_t grid_n_ = 0;           ///< particles indexed by the grid
-    bool grid_current_ = false;         ///< the grid, sp_ and sv_ match the current state
+    bool grid_current_ = false;         ///< the grid and sp_ match the current state
     std::vector<double> face_w_;        ///< per particle: face contact weights w[3], force F[3]
     std::vector<std::int8_t> face_hit_; ///< 1: the particle touches its nearest triangle
     std::vector<std::int64_t> slab_k_;  ///< z-planes of the slabs of the parallel face search
     std::vector<double> tri_tight_;     ///< per triangle: its own box (visit())
     std::vector<std::int32_t> tri_box_; ///< per triangle: its cells {i0, j0, k0, i1, j1, k1}
     double cell_ = 0.0;
+    // Verlet lists (see the header comment).
+    bool lists_valid_ = false;
+    double skin_ = 0.0, lcell_ = 0.0, list_rmax_ = 0.0, max_move_ = 0.0;
+    std::int64_t n_built_ = 0;    ///< particles [0, n_built_) have lists in lstart_ / lnb_
+    std::int64_t n_inserted_ = 0; ///< particles [n_built_, n_inserted_) have lists in new_nb_
+    std::int64_t list_builds_ = 0;
+    std::vector<double> xr_, yr_, zr_;   ///< position at the build (added ones: at insertion)
+    struct BlockLists {                  ///< the lists of one block of kBlock particles
+        std::vector<std::int32_t> start; ///< [particles + 1] into nb
+        std::vector<std::int32_t> nb;    ///< partners, ascending per particle
+    };
+    std::vector<BlockLists> lists_;
+    std::vector<std::vector<std::int32_t>> new_nb_; ///< [i - n_built_]: partners, ascending
 };
 
 } // namespace r3d::time
