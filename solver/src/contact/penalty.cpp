@@ -90,8 +90,8 @@ void PenaltyContact::surface_changed() {
         hmin_ = std::min(hmin_, h);
     master_.assign(3 * surf_.nodes.size(), 0.0);
     normal_.assign(3 * surf_.nodes.size(), 0.0);
-    xref_.assign(3 * surf_.nodes.size(), 0.0);
     have_lists_ = false;
+    pending_ = false;
 }
 
 void PenaltyContact::rebuild_surface(const mesh::TetMesh& m, std::span<const std::uint8_t> alive) {
@@ -110,6 +110,24 @@ void PenaltyContact::update_surface(const mesh::TetMesh& m, std::span<const std:
                                     std::span<const std::int32_t> face_nbr,
                                     const NodeCorners& corners,
                                     std::span<const std::int32_t> dead) {
+    // The candidate lists are updated at the next compute() (update_candidates) unless a second
+    // update comes first or there are none: it needs the old surface's nodes and lists.
+    const bool carry = incremental_ && have_lists_ && !pending_;
+    clear_marks();
+    if (carry) {
+        old_nodes_ = surf_.nodes;
+        old_nf_ = surf_.num_faces();
+        old_offset_.swap(cand_offset_);
+        old_cand_.swap(cand_);
+        old_xref_.swap(xref_);
+        node_mark_.resize(m.num_nodes());
+        for (const auto e : dead)
+            for (int c = 0; c < 4; ++c) {
+                const auto a = m.tets[4 * static_cast<std::size_t>(e) + c];
+                node_mark_[static_cast<std::size_t>(a)] = 1;
+                marked_.push_back(a);
+            }
+    }
     contact::update_surface(surf_, m, elem_body_, alive, face_nbr, corners, dead, &old_face_);
     const auto nf = surf_.num_faces();
     // Keep the constants of the faces that stay, compute those of the new ones.
@@ -130,21 +148,13 @@ void PenaltyContact::update_surface(const mesh::TetMesh& m, std::span<const std:
         if (old_face_[f] < 0)
             face_constants(m, f);
     surface_changed();
+    have_lists_ = carry;
+    pending_ = carry;
 }
 
-void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
-    ++rebuilds_;
+void PenaltyContact::build_face_grid(const NodeView& n, double margin) {
     const auto& S = surf_;
-    const auto ns = S.nodes.size(), nf = S.num_faces();
-    double vmax2 = 0.0;
-    for (std::size_t i = 0; i < ns; ++i) {
-        const auto a = S.nodes[i];
-        xref_[3 * i] = n.x[a];
-        xref_[3 * i + 1] = n.y[a];
-        xref_[3 * i + 2] = n.z[a];
-        vmax2 = std::max(vmax2, n.vx[a] * n.vx[a] + n.vy[a] * n.vy[a] + n.vz[a] * n.vz[a]);
-    }
-    margin_ = std::max(0.25 * hmin_, 30.0 * std::sqrt(vmax2) * dt);
+    const auto nf = S.num_faces();
     // Inflated face boxes on a grid whose cell is the 90th percentile of the boxes' largest
     // extents (kCellQuantile). It was the largest extent, so that a box spans <= 2 cells per axis;
     // but one large box (a distorted element's face, a deep face) then sets the cell of the whole
@@ -154,40 +164,31 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
     // results are the same bits.
     box_.resize(6 * nf);
     extent_.resize(nf);
-    double cell = 0.0, org[3] = {std::numeric_limits<double>::infinity(),
-                                 std::numeric_limits<double>::infinity(),
-                                 std::numeric_limits<double>::infinity()};
+    double cell = 0.0;
+    for (int k = 0; k < 3; ++k)
+        org_[k] = std::numeric_limits<double>::infinity();
     for (std::size_t f = 0; f < nf; ++f) {
         const auto* fn = &S.face_nodes[3 * f];
-        const double infl = face_dmax_[f] + margin_;
+        const double infl = face_dmax_[f] + margin;
         double* b = &box_[6 * f];
         const double* c[3] = {n.x, n.y, n.z};
         for (int k = 0; k < 3; ++k) {
             const double p0 = c[k][fn[0]], p1 = c[k][fn[1]], p2 = c[k][fn[2]];
             b[k] = std::min({p0, p1, p2}) - infl;
             b[3 + k] = std::max({p0, p1, p2}) + infl;
-            org[k] = std::min(org[k], b[k]);
+            org_[k] = std::min(org_[k], b[k]);
         }
         extent_[f] = std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
         cell = std::max(cell, extent_[f]);
     }
-    if (nf > 0) {
-        constexpr double kCellQuantile = 0.9;
-        auto mid = extent_.begin() +
-                   static_cast<std::ptrdiff_t>(kCellQuantile * static_cast<double>(nf - 1));
-        std::nth_element(extent_.begin(), mid, extent_.end());
-        cell = std::max(*mid, cell / 16.0); // a box spans at most 17 cells per axis
-    }
-    cand_offset_.assign(ns + 1, 0);
-    cand_.clear();
-    if (nf == 0) {
-        have_lists_ = true;
+    if (nf == 0)
         return;
-    }
-    const double inv = 1.0 / cell;
-    auto cell_of = [&](double v, int k) {
-        return static_cast<std::int64_t>(std::floor((v - org[k]) * inv));
-    };
+    constexpr double kCellQuantile = 0.9;
+    auto mid =
+        extent_.begin() + static_cast<std::ptrdiff_t>(kCellQuantile * static_cast<double>(nf - 1));
+    std::nth_element(extent_.begin(), mid, extent_.end());
+    cell = std::max(*mid, cell / 16.0); // a box spans at most 17 cells per axis
+    inv_cell_ = 1.0 / cell;
     // Entries (cell, face), bucketed by a hash of the cell with a stable counting sort: within
     // a bucket the faces stay in increasing order, and a face's entries are adjacent.
     entry_cell_.clear();
@@ -204,65 +205,95 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
                     entry_face_.push_back(static_cast<std::int32_t>(f));
                 }
     }
-    const std::size_t nb = std::bit_ceil(std::max<std::size_t>(16, 2 * entry_face_.size()));
-    bucket_offset_.assign(nb + 1, 0);
+    nbucket_ = std::bit_ceil(std::max<std::size_t>(16, 2 * entry_face_.size()));
+    bucket_offset_.assign(nbucket_ + 1, 0);
     for (auto& c : entry_cell_) {
-        c = static_cast<std::int64_t>(static_cast<std::uint64_t>(c) & (nb - 1));
+        c = static_cast<std::int64_t>(static_cast<std::uint64_t>(c) & (nbucket_ - 1));
         ++bucket_offset_[c + 1];
     }
-    for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t b = 0; b < nbucket_; ++b)
         bucket_offset_[b + 1] += bucket_offset_[b];
     bucket_face_.resize(entry_face_.size());
-    {
-        std::vector<std::int32_t> fill(bucket_offset_.begin(), bucket_offset_.end() - 1);
-        for (std::size_t e = 0; e < entry_face_.size(); ++e)
-            bucket_face_[fill[entry_cell_[e]]++] = entry_face_[e];
+    std::vector<std::int32_t> fill(bucket_offset_.begin(), bucket_offset_.end() - 1);
+    for (std::size_t e = 0; e < entry_face_.size(); ++e)
+        bucket_face_[fill[entry_cell_[e]]++] = entry_face_[e];
+}
+
+void PenaltyContact::node_candidates(const NodeView& n, std::size_t i,
+                                     std::vector<std::int32_t>& hits,
+                                     std::vector<std::int32_t>& out) const {
+    // The faces of the node's cell's bucket whose box holds it, minus its own faces (same body
+    // without self-contact, or its neighbourhood with it), in increasing face order.
+    const auto& S = surf_;
+    const auto a = S.nodes[i];
+    const double px = n.x[a], py = n.y[a], pz = n.z[a];
+    const auto bucket = static_cast<std::size_t>(
+        (hash_cell(cell_of(px, 0), cell_of(py, 1), cell_of(pz, 2)) >> 1) & (nbucket_ - 1));
+    // First the bucket's faces whose box holds the node, without a branch per entry (the scan's
+    // box tests mispredicted: they were 12 % of the demo's samples), then the other tests on
+    // those.
+    const auto q0 = static_cast<std::size_t>(bucket_offset_[bucket]),
+               q1 = static_cast<std::size_t>(bucket_offset_[bucket + 1]);
+    hits.resize(q1 - q0);
+    std::size_t nh = 0;
+    for (std::size_t q = q0; q < q1; ++q) {
+        const auto f = bucket_face_[q];
+        const double* b = &box_[6 * static_cast<std::size_t>(f)];
+        hits[nh] = f;
+        nh += !((px < b[0]) | (px > b[3]) | (py < b[1]) | (py > b[4]) | (pz < b[2]) | (pz > b[5]));
     }
-    // Per surface node: the faces of its cell's bucket whose box holds it, minus its own faces
-    // (same body without self-contact, or its neighbourhood with it). Chunks of nodes in
-    // parallel, each into its own list (cand_offset_[i + 1] = node i's count), then joined in
-    // node order: the same lists for any number of threads.
+    std::int32_t last = -1;
+    for (std::size_t h = 0; h < nh; ++h) {
+        const auto f = hits[h];
+        if (f == last)
+            continue;
+        const auto* fn = &S.face_nodes[3 * f];
+        if (fn[0] == a || fn[1] == a || fn[2] == a)
+            continue;
+        const bool same_body = S.face_body[f] == S.node_body[i];
+        if (same_body && (!p_.self || S.neighbours(static_cast<std::int32_t>(i), fn[0]) ||
+                          S.neighbours(static_cast<std::int32_t>(i), fn[1]) ||
+                          S.neighbours(static_cast<std::int32_t>(i), fn[2])))
+            continue;
+        out.push_back(f);
+        last = f;
+    }
+}
+
+void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
+    ++rebuilds_;
+    const auto& S = surf_;
+    const auto ns = S.nodes.size(), nf = S.num_faces();
+    xref_.resize(3 * ns);
+    double vmax2 = 0.0;
+    for (std::size_t i = 0; i < ns; ++i) {
+        const auto a = S.nodes[i];
+        xref_[3 * i] = n.x[a];
+        xref_[3 * i + 1] = n.y[a];
+        xref_[3 * i + 2] = n.z[a];
+        vmax2 = std::max(vmax2, n.vx[a] * n.vx[a] + n.vy[a] * n.vy[a] + n.vz[a] * n.vz[a]);
+    }
+    margin_ = std::max(0.25 * hmin_, 30.0 * std::sqrt(vmax2) * dt);
+    cand_offset_.assign(ns + 1, 0);
+    cand_.clear();
+    ngrid_.clear();
+    nextra_.clear();
+    have_lists_ = true;
+    pending_ = false;
+    if (nf == 0)
+        return;
+    build_face_grid(n, margin_);
+    // Per surface node (node_candidates): chunks of nodes in parallel, each into its own list
+    // (cand_offset_[i + 1] = node i's count), then joined in node order: the same lists for any
+    // number of threads.
     const std::size_t nch = node_chunks(ns);
     std::vector<std::vector<std::int32_t>> part(nch);
     for_node_chunks(ns, [&](std::size_t c, std::size_t i0, std::size_t i1) {
         auto& out = part[c];
         std::vector<std::int32_t> hits;
         for (std::size_t i = i0; i < i1; ++i) {
-            const auto a = S.nodes[i];
-            const double px = n.x[a], py = n.y[a], pz = n.z[a];
-            const auto bucket = static_cast<std::size_t>(
-                (hash_cell(cell_of(px, 0), cell_of(py, 1), cell_of(pz, 2)) >> 1) & (nb - 1));
             const auto before = out.size();
-            // First the bucket's faces whose box holds the node, without a branch per entry (the
-            // scan's box tests mispredicted: they were 12 % of the demo's samples), then the
-            // other tests on those.
-            const auto q0 = static_cast<std::size_t>(bucket_offset_[bucket]),
-                       q1 = static_cast<std::size_t>(bucket_offset_[bucket + 1]);
-            hits.resize(q1 - q0);
-            std::size_t nh = 0;
-            for (std::size_t q = q0; q < q1; ++q) {
-                const auto f = bucket_face_[q];
-                const double* b = &box_[6 * static_cast<std::size_t>(f)];
-                hits[nh] = f;
-                nh += !((px < b[0]) | (px > b[3]) | (py < b[1]) | (py > b[4]) | (pz < b[2]) |
-                        (pz > b[5]));
-            }
-            std::int32_t last = -1;
-            for (std::size_t h = 0; h < nh; ++h) {
-                const auto f = hits[h];
-                if (f == last)
-                    continue;
-                const auto* fn = &S.face_nodes[3 * f];
-                if (fn[0] == a || fn[1] == a || fn[2] == a)
-                    continue;
-                const bool same_body = S.face_body[f] == S.node_body[i];
-                if (same_body && (!p_.self || S.neighbours(static_cast<std::int32_t>(i), fn[0]) ||
-                                  S.neighbours(static_cast<std::int32_t>(i), fn[1]) ||
-                                  S.neighbours(static_cast<std::int32_t>(i), fn[2])))
-                    continue;
-                out.push_back(f);
-                last = f;
-            }
+            node_candidates(n, i, hits, out);
             cand_offset_[i + 1] = static_cast<std::int32_t>(out.size() - before);
         }
     });
@@ -272,13 +303,198 @@ void PenaltyContact::rebuild_candidates(const NodeView& n, double dt) {
     for (std::size_t c = 0; c < nch; ++c)
         std::copy(part[c].begin(), part[c].end(),
                   cand_.begin() + cand_offset_[std::min(ns, c * kNodeChunk)]);
-    have_lists_ = true;
+    // The surface nodes by cell of their reference position (the incremental update finds the
+    // nodes near a new face in it): the face grid's cells, (packed cell, node) sorted.
+    ngrid_cell_ = inv_cell_;
+    for (int k = 0; k < 3; ++k)
+        ngrid_org_[k] = org_[k];
+    ngrid_.resize(ns);
+    for (std::size_t i = 0; i < ns; ++i)
+        ngrid_[i] = {pack_cell(xref_[3 * i], xref_[3 * i + 1], xref_[3 * i + 2]), S.nodes[i]};
+    std::sort(ngrid_.begin(), ngrid_.end());
+}
+
+std::pair<std::int64_t, std::int64_t> PenaltyContact::check_lists(const NodeView& n) const {
+    const auto& S = surf_;
+    std::int64_t within = 0, missing = 0;
+    for (std::size_t i = 0; i < S.nodes.size(); ++i) {
+        const auto a = S.nodes[i];
+        const double p[3] = {n.x[a], n.y[a], n.z[a]};
+        for (std::size_t f = 0; f < S.num_faces(); ++f) {
+            const auto* fn = &S.face_nodes[3 * f];
+            if (fn[0] == a || fn[1] == a || fn[2] == a)
+                continue;
+            if (S.face_body[f] == S.node_body[i] &&
+                (!p_.self || S.neighbours(static_cast<std::int32_t>(i), fn[0]) ||
+                 S.neighbours(static_cast<std::int32_t>(i), fn[1]) ||
+                 S.neighbours(static_cast<std::int32_t>(i), fn[2])))
+                continue;
+            const double x0[3] = {n.x[fn[0]], n.y[fn[0]], n.z[fn[0]]};
+            double e1[3], e2[3], r[3];
+            for (int c = 0; c < 3; ++c) {
+                const double* v = c == 0 ? n.x : c == 1 ? n.y : n.z;
+                e1[c] = v[fn[1]] - x0[c];
+                e2[c] = v[fn[2]] - x0[c];
+                r[c] = p[c] - x0[c];
+            }
+            double nv[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                            e1[0] * e2[1] - e1[1] * e2[0]};
+            const double len = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+            if (!(len > 0.0))
+                continue;
+            const double d = (r[0] * nv[0] + r[1] * nv[1] + r[2] * nv[2]) / len;
+            if (!(std::fabs(d) < face_dmax_[f]))
+                continue;
+            const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+            const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+            const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+            const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
+            const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
+            const double den = d00 * d11 - d01 * d01;
+            const double wv = (d11 * d20 - d01 * d21) / den, ww = (d00 * d21 - d01 * d20) / den;
+            if (wv < -0.05 || ww < -0.05 || 1.0 - wv - ww < -0.05)
+                continue;
+            ++within;
+            const auto* b = cand_.data() + cand_offset_[i];
+            const auto* e = cand_.data() + cand_offset_[i + 1];
+            missing += !std::binary_search(b, e, static_cast<std::int32_t>(f));
+        }
+    }
+    return {within, missing};
+}
+
+void PenaltyContact::clear_marks() {
+    for (const auto a : marked_)
+        node_mark_[static_cast<std::size_t>(a)] = 0;
+    marked_.clear();
+}
+
+std::int64_t PenaltyContact::pack_cell(double x, double y, double z) const {
+    // 21 bits per axis (clamped: far outliers share the edge cells, which only adds candidates).
+    const auto c = [&](double v, int k) {
+        const double q = std::floor((v - ngrid_org_[k]) * ngrid_cell_);
+        return static_cast<std::int64_t>(std::clamp(q, 0.0, 2097150.0));
+    };
+    return (c(x, 0) << 42) | (c(y, 1) << 21) | c(z, 2);
+}
+
+bool PenaltyContact::update_candidates(const NodeView& n) {
+    // After a conversion (update_surface): the lists of the nodes whose surroundings changed are
+    // made anew, the others' are carried over with the faces renumbered. Changed: the nodes that
+    // just came onto the surface, the nodes of the dead elements (their neighbourhoods and bodies
+    // may change), and the nodes within reach of a new face. Every list stays valid until the
+    // next full rebuild: the reference positions of the carried nodes stay, a new node's is its
+    // position now, every node stays within m/2 of its reference (else compute() rebuilds), so a
+    // node and a face now move by at most m each before that: the lists made now take the face
+    // boxes inflated by dmax + 2m (and the nodes near a new face are sought 0.5 m wider: the
+    // node grid holds reference positions).
+    const auto& S = surf_;
+    const auto ns = S.nodes.size(), nf = S.num_faces();
+    if (nextra_.size() + ns / 16 > ns / 4 + 4096 || ngrid_.empty() || nf == 0)
+        return false; // many nodes came onto the surface since the rebuild: rebuild
+    // Old face -> new face.
+    face_new_.assign(old_nf_, -1);
+    for (std::size_t f = 0; f < nf; ++f)
+        if (const auto o = old_face_[f]; o >= 0)
+            face_new_[static_cast<std::size_t>(o)] = static_cast<std::int32_t>(f);
+    // Dirty new slots: new on the surface, or a node of a dead element.
+    dirty_.assign(ns, 0);
+    std::vector<double> xr(3 * ns);
+    std::vector<std::int32_t> old_slot(ns, -1);
+    std::size_t added = 0;
+    for (std::size_t i = 0; i < ns; ++i) {
+        const auto a = S.nodes[i];
+        const auto it = std::lower_bound(old_nodes_.begin(), old_nodes_.end(), a);
+        if (it != old_nodes_.end() && *it == a) {
+            const auto o = static_cast<std::size_t>(it - old_nodes_.begin());
+            old_slot[i] = static_cast<std::int32_t>(o);
+            for (int c = 0; c < 3; ++c)
+                xr[3 * i + c] = old_xref_[3 * o + c];
+            dirty_[i] = node_mark_[static_cast<std::size_t>(a)];
+        } else {
+            xr[3 * i] = n.x[a];
+            xr[3 * i + 1] = n.y[a];
+            xr[3 * i + 2] = n.z[a];
+            dirty_[i] = 1;
+            ++added;
+        }
+    }
+    clear_marks();
+    // Nodes within reach of a new face: the node grid (reference positions, m/2 wider).
+    const auto mark_near = [&](const std::pair<std::int64_t, std::int32_t>& e, const double* b) {
+        const auto sl = S.node_slot[static_cast<std::size_t>(e.second)];
+        if (sl < 0)
+            return;
+        const auto a = e.second;
+        if (n.x[a] >= b[0] && n.x[a] <= b[3] && n.y[a] >= b[1] && n.y[a] <= b[4] &&
+            n.z[a] >= b[2] && n.z[a] <= b[5])
+            dirty_[static_cast<std::size_t>(sl)] = 1;
+    };
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (old_face_[f] >= 0)
+            continue;
+        const auto* fn = &S.face_nodes[3 * f];
+        const double infl = face_dmax_[f] + 2.0 * margin_;
+        double b[6];
+        const double* c[3] = {n.x, n.y, n.z};
+        for (int k = 0; k < 3; ++k) {
+            b[k] = std::min({c[k][fn[0]], c[k][fn[1]], c[k][fn[2]]}) - infl;
+            b[3 + k] = std::max({c[k][fn[0]], c[k][fn[1]], c[k][fn[2]]}) + infl;
+        }
+        const double w = 0.5 * margin_;
+        const std::int64_t lo = pack_cell(b[0] - w, b[1] - w, b[2] - w),
+                           hi = pack_cell(b[3] + w, b[4] + w, b[5] + w);
+        const std::int64_t m21 = (std::int64_t{1} << 21) - 1;
+        for (auto i = lo >> 42; i <= hi >> 42; ++i)
+            for (auto j = (lo >> 21) & m21; j <= ((hi >> 21) & m21); ++j) {
+                const std::int64_t k0 = (i << 42) | (j << 21) | (lo & m21),
+                                   k1 = (i << 42) | (j << 21) | (hi & m21);
+                for (const auto* g : {&ngrid_, &nextra_}) {
+                    auto it = std::lower_bound(g->begin(), g->end(),
+                                               std::pair<std::int64_t, std::int32_t>{k0, -1});
+                    for (; it != g->end() && it->first <= k1; ++it)
+                        mark_near(*it, b);
+                }
+            }
+    }
+    // The new lists: dirty nodes from the face grid (boxes inflated by dmax + 2m), the others
+    // carried over (the surviving faces keep their order, so the lists stay increasing).
+    build_face_grid(n, 2.0 * margin_);
+    std::vector<std::int32_t> off(ns + 1, 0), cand, hits;
+    cand.reserve(old_cand_.size() + 64 * added);
+    for (std::size_t i = 0; i < ns; ++i) {
+        if (dirty_[i]) {
+            node_candidates(n, i, hits, cand);
+        } else {
+            const auto o = static_cast<std::size_t>(old_slot[i]);
+            for (auto q = old_offset_[o]; q < old_offset_[o + 1]; ++q)
+                if (const auto f = face_new_[static_cast<std::size_t>(old_cand_[q])]; f >= 0)
+                    cand.push_back(f);
+        }
+        off[i + 1] = static_cast<std::int32_t>(cand.size());
+    }
+    cand_offset_ = std::move(off);
+    cand_ = std::move(cand);
+    xref_ = std::move(xr);
+    // The new surface nodes into the node grid (merged, so it stays sorted).
+    const auto mid = static_cast<std::ptrdiff_t>(nextra_.size());
+    for (std::size_t i = 0; i < ns; ++i)
+        if (old_slot[i] < 0)
+            nextra_.emplace_back(pack_cell(xref_[3 * i], xref_[3 * i + 1], xref_[3 * i + 2]),
+                                 S.nodes[i]);
+    std::sort(nextra_.begin() + mid, nextra_.end());
+    std::inplace_merge(nextra_.begin(), nextra_.begin() + mid, nextra_.end());
+    ++updates_;
+    return true;
 }
 
 PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std::span<double> f,
                                                bool force_rebuild, bool advance) {
     const auto& S = surf_;
     const auto ns = S.nodes.size();
+    if (pending_ && !force_rebuild && have_lists_)
+        have_lists_ = update_candidates(n);
+    pending_ = false;
     bool rebuild = force_rebuild || !have_lists_;
     if (!rebuild) {
         const double lim2 = 0.25 * margin_ * margin_;

@@ -1095,8 +1095,9 @@ void Solver::step() {
     if (contact_) {
         // Contact forces at x^{n+1} (and v^{n+1/2} for friction) for the next node pass; their
         // stable step 2 sqrt(m*/k) enters the time step like an element's. After a conversion
-        // the candidate lists are rebuilt for the new surface.
-        const auto r = contact_pass(any_failed);
+        // the candidate lists follow the new surface (carried over where it did not change, see
+        // PenaltyContact::update_candidates, or rebuilt).
+        const auto r = contact_pass(false);
         if (model_.courant * r.dt < dt_stable) {
             limiting_ = {r.element, model_.courant * r.dt};
             dt_next_ = std::min(dt_next_, limiting_.dt);

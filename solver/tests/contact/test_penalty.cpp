@@ -499,6 +499,61 @@ TEST(PenaltyContact, NoEnergyFromContactsThatStartInsideAfterConversions) {
     EXPECT_LT(err_max, 1e-12);
 }
 
+// The candidate lists carried over a conversion (PenaltyContact::update_candidates: the nodes near
+// the change listed anew, the others' lists renumbered) give the same run, bit for bit, as lists
+// rebuilt from scratch after every conversion: the fragmenting plate with self-contact.
+TEST(PenaltyContact, IncrementalListsAfterConversionsMatchFullRebuildsBitForBit) {
+    std::vector<std::vector<double>> x(2);
+    std::vector<std::vector<double>> energy(2);
+    std::int64_t updates[2] = {0, 0}, rebuilds[2] = {0, 0}, failed = 0, within = 0, missing = 0;
+    for (int run = 0; run < 2; ++run) {
+        auto scene =
+            io::load_scene(r3d::testing::source_path("benchmarks/scenes/fragmenting_plate.yaml"));
+        scene.model.contact.enabled = true;
+        scene.model.contact.self = true;
+        time::Solver S(std::move(scene.model));
+        S.mutable_contact()->set_incremental(run == 0);
+        for (int n = 0; n < 200; ++n) {
+            S.step();
+            if (run == 0 && n % 4 == 3) { // every pair in the detection window is listed
+                const auto& N = S.nodes();
+                const auto [w, miss] =
+                    S.contact()->check_lists({N.x.data(), N.y.data(), N.z.data(), N.vx.data(),
+                                              N.vy.data(), N.vz.data(), N.mass.data()});
+                within += w;
+                missing += miss;
+            }
+            const auto en = S.energies();
+            energy[run].insert(energy[run].end(), {en.kinetic, en.internal, en.contact_work,
+                                                   en.particle_work, en.total_error_rel});
+        }
+        const auto& N = S.nodes();
+        x[run] = N.x;
+        x[run].insert(x[run].end(), N.vz.begin(), N.vz.end());
+        updates[run] = S.contact()->list_updates();
+        rebuilds[run] = S.contact()->rebuilds();
+        failed = S.energies().failed;
+    }
+    std::printf("[ measured ] fragmenting plate, self-contact, 200 cycles, %lld converted: "
+                "incremental %lld list updates + %lld rebuilds; from scratch %lld rebuilds; "
+                "pairs in the detection window at every 4th cycle %lld, missing from the "
+                "lists %lld\n",
+                static_cast<long long>(failed), static_cast<long long>(updates[0]),
+                static_cast<long long>(rebuilds[0]), static_cast<long long>(rebuilds[1]),
+                static_cast<long long>(within), static_cast<long long>(missing));
+    EXPECT_GT(within, 300);
+    EXPECT_EQ(missing, 0);
+    EXPECT_GT(failed, 1000);
+    EXPECT_GT(updates[0], 20);
+    EXPECT_EQ(updates[1], 0);
+    EXPECT_LT(rebuilds[0], rebuilds[1]);
+    ASSERT_EQ(x[0].size(), x[1].size());
+    EXPECT_EQ(std::memcmp(x[0].data(), x[1].data(), x[0].size() * sizeof(double)), 0);
+    ASSERT_EQ(energy[0].size(), energy[1].size());
+    EXPECT_EQ(std::memcmp(energy[0].data(), energy[1].data(), energy[0].size() * sizeof(double)),
+              0);
+}
+
 // A node pushed by one face that passes to another (a conversion exposed it, the node's normal
 // turned, or the first face no longer holds the node) must not be pushed by its whole depth in the
 // new one: its pushed penetration carries over, changed by one step's normal approach only

@@ -209,6 +209,7 @@ TEST(Surface, PenaltyContactUpdateEqualsRebuildBitwise) {
         order[e] = static_cast<std::int32_t>(e);
     std::shuffle(order.begin(), order.end(), rng);
     std::size_t pairs = 0;
+    std::int64_t windows = 0;
     for (std::size_t next = 0; next + 20 < ne / 2; next += 20) {
         std::vector<std::int32_t> dead(order.begin() + std::ptrdiff_t(next),
                                        order.begin() + std::ptrdiff_t(next + 20));
@@ -223,11 +224,19 @@ TEST(Surface, PenaltyContactUpdateEqualsRebuildBitwise) {
         ASSERT_EQ(std::memcmp(&ra.dt, &rb.dt, sizeof(double)), 0) << next;
         ASSERT_EQ(ra.element, rb.element);
         ASSERT_EQ(full.pairs().size(), inc.pairs().size());
-        ASSERT_EQ(full.candidates(), inc.candidates());
+        // The carried lists (PenaltyContact::update_candidates) are supersets of the rebuilt
+        // ones: the nodes near the change list the faces within dmax + 2 margins.
+        ASSERT_GE(inc.candidates(), full.candidates());
+        const auto [within, missing] = inc.check_lists(view);
+        ASSERT_EQ(missing, 0);
+        windows += within;
         pairs += full.pairs().size();
     }
     std::printf("[ measured ] penalty contact, update vs rebuild: %zu contact pairs over the "
-                "batches, bitwise equal\n",
-                pairs);
+                "batches, bitwise equal; %lld list updates; %lld pairs in the detection window, "
+                "none missing from the carried lists\n",
+                pairs, static_cast<long long>(inc.list_updates()), static_cast<long long>(windows));
     EXPECT_GT(pairs, 0u);
+    EXPECT_GT(inc.list_updates(), 5);
+    EXPECT_GT(windows, 100);
 }

@@ -39,7 +39,9 @@
 // m = max(hmin/4, 30 v_max dt): a node and a face approaching each other then stay within their
 // lists. The lists are always a superset of the pairs that can be in contact, and the forces
 // depend only on those pairs, so the result is independent of when the lists were rebuilt (a
-// restart rebuilds them and continues bit for bit).
+// restart rebuilds them and continues bit for bit). After a conversion (update_surface) the lists
+// are carried over rather than rebuilt (update_candidates): the nodes near the change get new
+// lists from boxes inflated by the depth limit plus 2m, the others keep theirs renumbered.
 //
 // Determinism: the slave pass runs in surface-node order; each node's force is the sum of its
 // slave force and the master reactions, accumulated in increasing slave index and added at the
@@ -128,10 +130,33 @@ public:
     const Surface& surface() const { return surf_; }
     const std::vector<ContactPair>& pairs() const { return pairs_; }
     std::int64_t rebuilds() const { return rebuilds_; }
+    /// Check of the candidate lists (tests; O(surface nodes x faces)): the (node, face) pairs
+    /// within the detection window now (|d| < depth h_f, the projection inside the face's 5 %
+    /// extension, not excluded as the node's own faces), and how many of them are missing from
+    /// the node's list (0 when the lists are valid). Call after compute().
+    std::pair<std::int64_t, std::int64_t> check_lists(const NodeView& n) const;
+    /// Incremental list updates after conversions (update_candidates) so far.
+    std::int64_t list_updates() const { return updates_; }
+    /// Off: every surface update rebuilds the candidate lists (the same results, bit for bit;
+    /// for tests and benchmarks).
+    void set_incremental(bool on) { incremental_ = on; }
     std::size_t candidates() const { return cand_.size(); }
 
 private:
     void rebuild_candidates(const NodeView& n, double dt);
+    /// The face grid: every face's box (current positions) inflated by face_dmax_ + margin.
+    void build_face_grid(const NodeView& n, double margin);
+    /// Appends to out the faces of the grid that surface node i may meet (increasing order).
+    void node_candidates(const NodeView& n, std::size_t i, std::vector<std::int32_t>& hits,
+                         std::vector<std::int32_t>& out) const;
+    /// After update_surface: the lists carried over and made anew where the surface changed;
+    /// false if a full rebuild is due instead.
+    bool update_candidates(const NodeView& n);
+    std::int64_t cell_of(double v, int k) const {
+        return static_cast<std::int64_t>(std::floor((v - org_[k]) * inv_cell_));
+    }
+    std::int64_t pack_cell(double x, double y, double z) const; ///< the node grid's cell key
+    void clear_marks();
     /// face_k_, face_dmax_, face_h_ of surface face f from the reference mesh.
     void face_constants(const mesh::TetMesh& m, std::size_t f);
     /// hmin_ and the per-surface-node scratch after the surface changed; lists to rebuild.
@@ -161,6 +186,19 @@ private:
     std::vector<double> extent_; ///< per face: the largest extent of its box (scratch)
     std::vector<std::int64_t> entry_cell_;
     std::vector<std::int32_t> entry_face_, bucket_offset_, bucket_face_;
+    double org_[3] = {0.0, 0.0, 0.0}, inv_cell_ = 1.0;
+    std::size_t nbucket_ = 16;
+    // Incremental updates (update_candidates): the surface nodes by cell of their reference
+    // position at the rebuild (ngrid_) and those added since (nextra_), (packed cell, node) sorted;
+    // the old surface's nodes, lists and reference positions; the dead elements' nodes.
+    bool incremental_ = true, pending_ = false;
+    std::int64_t updates_ = 0;
+    std::vector<std::pair<std::int64_t, std::int32_t>> ngrid_, nextra_;
+    double ngrid_org_[3] = {0.0, 0.0, 0.0}, ngrid_cell_ = 1.0;
+    std::vector<std::int32_t> old_nodes_, old_offset_, old_cand_, face_new_, marked_;
+    std::size_t old_nf_ = 0;
+    std::vector<double> old_xref_;
+    std::vector<std::uint8_t> node_mark_, dirty_;
     // Per-evaluation scratch.
     std::vector<ContactPair> pairs_;
     std::vector<std::vector<ContactPair>> chunk_pairs_; ///< compute(): each node chunk's pairs
