@@ -353,9 +353,10 @@ void ParticleSystem::gather_near(std::int64_t i, double reach,
 void ParticleSystem::build_lists(double dt) {
     const auto n = static_cast<std::int64_t>(s_.size());
     const auto& s = s_;
-    double v2 = 0.0;
+    double v2 = 0.0; // the fastest listed particle sets the skin
     for (std::int64_t i = 0; i < n; ++i)
-        v2 = std::fmax(v2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+        if (!fast_[i])
+            v2 = std::fmax(v2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
     skin_ = std::clamp(kSkinSteps * std::sqrt(v2) * dt, 0.1 * r_max_, r_max_);
     list_rmax_ = r_max_;
     lists_valid_ = true;
@@ -365,9 +366,14 @@ void ParticleSystem::build_lists(double dt) {
     xr_.assign(s.x.begin(), s.x.end());
     yr_.assign(s.y.begin(), s.y.end());
     zr_.assign(s.z.begin(), s.z.end());
+    kind_.resize(n);
+    for (std::int64_t i = 0; i < n; ++i)
+        kind_[i] = fast_[i] ? kUnlisted : kBuilt;
+    ins_slot_.assign(n, -1);
+    ins_nb_.clear();
+    ins_.clear();
     const std::int64_t nblocks = (n + kBlock - 1) / kBlock;
     lists_.resize(static_cast<std::size_t>(nblocks));
-    new_nb_.clear();
     [[maybe_unused]] const bool par = nblocks >= kMinParallelBlocks;
 #ifdef R3D_HAVE_OPENMP
 #pragma omp parallel for schedule(static) if (par)
@@ -378,51 +384,95 @@ void ParticleSystem::build_lists(double dt) {
         L.nb.clear();
         std::vector<std::int32_t> mine;
         for (std::int64_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-            gather_near(i, skin_, mine);
-            L.nb.insert(L.nb.end(), mine.begin(), mine.end());
+            if (kind_[i] == kBuilt) {
+                gather_near(i, skin_, mine);
+                for (const auto j : mine)
+                    if (kind_[j] == kBuilt)
+                        L.nb.push_back(j);
+            }
             L.start.push_back(static_cast<std::int32_t>(L.nb.size()));
         }
     }
-    n_built_ = n_inserted_ = n;
+    n_built_ = n;
     max_move_ = 0.0;
     ++list_builds_;
 }
 
-void ParticleSystem::insert_new() {
+void ParticleSystem::insert_slow_unlisted() {
     const auto n = static_cast<std::int64_t>(s_.size());
     const auto& s = s_;
+    bool any = false;
+    for (std::int64_t k = 0; k < n && !any; ++k)
+        any = kind_[k] == kUnlisted && !fast_[k];
+    if (!any)
+        return;
     // The grid of the current positions (cells >= 2 r_max + 2 skin) holds every pair within
-    // r_k + r_j + 1.5 skin. A partner moves at most skin/2 from its build (or insertion)
+    // r_k + r_j + 1.5 skin. A listed particle moves at most skin/2 from its build (or insertion)
     // position until the next build, and k as well, so a pair left out cannot touch before it.
     if (!(cell_ >= grid_cell()))
         grid_current_ = false;
     ensure_grid();
     std::vector<std::int32_t> mine;
-    for (std::int64_t k = n_inserted_; k < n; ++k) {
+    for (std::int64_t k = 0; k < n; ++k) {
+        if (kind_[k] != kUnlisted || fast_[k])
+            continue;
         gather_near(k, 1.5 * skin_, mine);
-        // Partners among the particles added since the build but after k are listed by their
-        // own insertion (below, as they come); those before k list k now (k is the largest).
-        std::erase_if(mine, [&](std::int32_t j) { return j > k; });
+        std::erase_if(mine, [&](std::int32_t j) { return kind_[j] == kUnlisted; });
         for (const std::int32_t j : mine)
-            if (j >= n_built_)
-                new_nb_[static_cast<std::size_t>(j - n_built_)].push_back(
-                    static_cast<std::int32_t>(k));
-        new_nb_.push_back(mine);
-        xr_.push_back(s.x[k]);
-        yr_.push_back(s.y[k]);
-        zr_.push_back(s.z[k]);
+            if (kind_[j] == kInserted) { // an inserted partner lists k too (sorted, once)
+                auto& l = ins_nb_[static_cast<std::size_t>(ins_slot_[j])];
+                const auto it = std::lower_bound(l.begin(), l.end(), static_cast<std::int32_t>(k));
+                if (it == l.end() || *it != k)
+                    l.insert(it, static_cast<std::int32_t>(k));
+            }
+        kind_[k] = kInserted;
+        ++list_insertions_;
+        if (ins_slot_[k] < 0) {
+            ins_slot_[k] = static_cast<std::int32_t>(ins_nb_.size());
+            ins_nb_.emplace_back();
+            ins_.push_back(static_cast<std::int32_t>(k));
+        }
+        ins_nb_[static_cast<std::size_t>(ins_slot_[k])] = mine;
+        xr_[k] = s.x[k];
+        yr_[k] = s.y[k];
+        zr_[k] = s.z[k];
     }
-    n_inserted_ = n;
+    std::sort(ins_.begin(), ins_.end());
 }
 
 void ParticleSystem::update_lists(double dt) {
     const auto n = static_cast<std::int64_t>(s_.size());
-    const std::int64_t added = n - n_built_;
+    // Fast particles (|v| dt > kFastMove r_max; a few ejected at km/s would make the skin and
+    // the rebuilds follow them) are in no list: their pairs are searched every step. A listed
+    // particle that turns fast leaves the lists; when it is slow again it is inserted anew.
+    fast_.resize(n);
+    const double lim = kFastMove * r_max_ / dt;
+    fast_list_.clear();
+    for (std::int64_t i = 0; i < n; ++i) {
+        fast_[i] = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i] > lim * lim;
+        if (fast_[i])
+            fast_list_.push_back(static_cast<std::int32_t>(i));
+    }
+    fast_steps_ += static_cast<std::int64_t>(fast_list_.size());
+    const auto old = static_cast<std::int64_t>(kind_.size());
     if (!lists_valid_ || max_move_ > 0.5 * skin_ || r_max_ > list_rmax_ ||
-        added > std::max<std::int64_t>(1024, n_built_ / 4))
+        static_cast<std::int64_t>(ins_.size()) + (n - old) >
+            std::max<std::int64_t>(1024, n_built_ / 4)) {
         build_lists(dt);
-    else if (n_inserted_ < n)
-        insert_new();
+        return;
+    }
+    kind_.resize(n, kUnlisted);
+    ins_slot_.resize(n, -1);
+    xr_.resize(n);
+    yr_.resize(n);
+    zr_.resize(n);
+    for (const auto i : fast_list_)
+        if (kind_[i] != kUnlisted) {
+            kind_[i] = kUnlisted;
+            if (ins_slot_[i] >= 0)
+                ins_nb_[static_cast<std::size_t>(ins_slot_[i])].clear();
+        }
+    insert_slow_unlisted();
 }
 
 double ParticleSystem::step(double dt, double dt_avg, double t_next,
@@ -463,37 +513,107 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
         return contact::dem_force(d, vr, rs, mi * mj / (mi + mj), zeta, p, dt, f);
     };
     if (dem) {
-        // Pass 1: each particle's pair forces over its list, partners in increasing index.
+        // Every particle sums its pair forces in increasing partner index, whichever list (or
+        // search) found the pair: which lists hold a pair depends on when they were built, the
+        // order does not. Pairs that a particle's own list lacks (an inserted or a fast
+        // partner's) come as extras (target, partner, force), merged into the sum in order.
+        extras_.clear();
+        std::int64_t extra_contacts = 0;
+        for (const auto k : ins_) { // inserted k: its built partners get their share
+            if (kind_[k] != kInserted)
+                continue;
+            for (const auto j : ins_nb_[static_cast<std::size_t>(ins_slot_[k])]) {
+                double f[3];
+                if (kind_[j] == kBuilt && pair_force(k, j, f)) {
+                    extras_.push_back({j, k, {-f[0], -f[1], -f[2]}}); // F_jk = -F_kj bitwise
+                    ++extra_contacts;
+                }
+            }
+        }
+        if (!fast_list_.empty()) {
+            if (!(cell_ >= grid_cell()))
+                grid_current_ = false;
+            ensure_grid();
+            for (const std::int32_t k : fast_list_) { // fast k: its own sum, the others' shares
+                hit_.clear();
+                each_grid_candidate(k, [&](std::int32_t q) {
+                    const std::int32_t j = sorted_[q];
+                    double f[3];
+                    if (j != k && pair_force(k, j, f))
+                        hit_.push_back({k, j, {f[0], f[1], f[2]}});
+                });
+                std::sort(hit_.begin(), hit_.end(),
+                          [](const Extra& a, const Extra& b) { return a.partner < b.partner; });
+                double F[3] = {0.0, 0.0, 0.0};
+                for (const auto& h : hit_) {
+                    F[0] += h.f[0];
+                    F[1] += h.f[1];
+                    F[2] += h.f[2];
+                    if (!fast_[h.partner]) {
+                        extras_.push_back({h.partner, k, {-h.f[0], -h.f[1], -h.f[2]}});
+                        ++extra_contacts;
+                    } else {
+                        extra_contacts += h.partner > k;
+                    }
+                }
+                fx_[k] = F[0];
+                fy_[k] = F[1];
+                fz_[k] = F[2];
+            }
+        }
+        std::sort(extras_.begin(), extras_.end(), [](const Extra& a, const Extra& b) {
+            return a.target != b.target ? a.target < b.target : a.partner < b.partner;
+        });
+        ex_first_.assign(n, -1);
+        for (std::size_t q = extras_.size(); q-- > 0;)
+            ex_first_[extras_[q].target] = static_cast<std::int32_t>(q);
 #ifdef R3D_HAVE_OPENMP
 #pragma omp parallel for schedule(static) if (go_parallel)
 #endif
         for (std::int64_t b = 0; b < nblocks; ++b) {
             std::int64_t nc = 0;
             for (std::int64_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-                const bool built = i < n_built_;
-                const std::int32_t* l;
-                std::int64_t ln;
-                if (built) {
-                    const auto& L = lists_[static_cast<std::size_t>(b)];
-                    const auto a0 = L.start[static_cast<std::size_t>(i - b * kBlock)];
+                if (fast_[i])
+                    continue; // summed above
+                const std::uint8_t kind = kind_[i];
+                const std::int32_t* l = nullptr;
+                std::int64_t ln = 0;
+                if (kind == kBuilt) {
+                    const auto& L = lists_[static_cast<std::size_t>(i / kBlock)];
+                    const auto a0 = L.start[static_cast<std::size_t>(i % kBlock)];
                     l = L.nb.data() + a0;
-                    ln = L.start[static_cast<std::size_t>(i - b * kBlock) + 1] - a0;
-                } else {
-                    const auto& v = new_nb_[static_cast<std::size_t>(i - n_built_)];
+                    ln = L.start[static_cast<std::size_t>(i % kBlock) + 1] - a0;
+                } else if (kind == kInserted) {
+                    const auto& v = ins_nb_[static_cast<std::size_t>(ins_slot_[i])];
                     l = v.data();
                     ln = static_cast<std::int64_t>(v.size());
                 }
+                // A built particle's list counts its built partners; an inserted one's its
+                // built and inserted ones.
+                std::int64_t e = ex_first_[i];
+                const auto ee = static_cast<std::int64_t>(extras_.size());
                 double F[3] = {0.0, 0.0, 0.0};
-                for (std::int64_t q = 0; q < ln; ++q) {
-                    const std::int64_t j = l[q];
+                for (std::int64_t q = 0; q < ln || (e >= 0 && e < ee && extras_[e].target == i);) {
+                    const bool take_extra = e >= 0 && e < ee && extras_[e].target == i &&
+                                            (q >= ln || extras_[e].partner < l[q]);
+                    if (take_extra) {
+                        F[0] += extras_[e].f[0];
+                        F[1] += extras_[e].f[1];
+                        F[2] += extras_[e].f[2];
+                        ++e;
+                        continue;
+                    }
+                    const std::int64_t j = l[q++];
+                    if (kind == kBuilt ? kind_[j] != kBuilt : kind_[j] == kUnlisted)
+                        continue;
                     double f[3];
                     if (pair_force(i, j, f)) {
                         F[0] += f[0];
                         F[1] += f[1];
                         F[2] += f[2];
-                        // Each pair once: a built particle's partner of an added one is in the
-                        // added one's list only.
-                        nc += j > i || (!built && j < n_built_);
+                        // Each pair once: an inserted particle's built partners are counted
+                        // with the extras.
+                        nc += j > i && kind_[j] == kind;
                     }
                 }
                 fx_[i] = F[0];
@@ -502,19 +622,7 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
             }
             block_contacts_[b] = nc;
         }
-        // Pass 2 (serial): the built particles' partners added since the build, in increasing
-        // index after their own lists (F_jk = -F_kj bit for bit).
-        for (std::int64_t k = n_built_; k < n; ++k)
-            for (const std::int32_t j : new_nb_[static_cast<std::size_t>(k - n_built_)]) {
-                if (j >= n_built_)
-                    break; // ascending: the rest are added ones, which sum their own
-                double f[3];
-                if (pair_force(k, j, f)) {
-                    fx_[j] -= f[0];
-                    fy_[j] -= f[1];
-                    fz_[j] -= f[2];
-                }
-            }
+        block_contacts_[0] += extra_contacts;
     }
 #ifdef R3D_HAVE_OPENMP
 #pragma omp parallel for schedule(static) if (go_parallel)
@@ -603,7 +711,7 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
         s.x[i] += dt * fx_[i];
         s.y[i] += dt * fy_[i];
         s.z[i] += dt * fz_[i];
-        if (track) {
+        if (track && kind_[i] != kUnlisted) {
             const double dx = s.x[i] - xr_[i], dy = s.y[i] - yr_[i], dz = s.z[i] - zr_[i];
             move2 = std::fmax(move2, dx * dx + dy * dy + dz * dz);
         }

@@ -288,10 +288,11 @@ TEST(Particles, CellListMatchesBruteForce) {
     EXPECT_LT(worst, 1e-12 * scale);
 }
 
-// The Verlet lists over many steps, with particles added between steps (as conversions do) and
-// rebuilds (moves beyond the skin, a larger particle), give bit for bit the all-pairs sum in
-// increasing partner index, on 1 and 2 threads: the forces do not depend on when the lists were
-// built.
+// The Verlet lists over many steps, with particles added between steps (as conversions do),
+// fast particles (in no list: every 40th, and the slow ones that collisions push across the
+// limit of 0.01 r_max per step and back) and rebuilds (moves beyond the skin, a larger particle),
+// give bit for bit the all-pairs sum in increasing partner index, on 1 and 2 threads: the forces do
+// not depend on when the lists were built nor on which particles are listed.
 TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0.0, 0.02), v(-5.0, 5.0), rr(0.3e-3, 0.6e-3),
@@ -302,9 +303,13 @@ TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
     std::vector<std::vector<Add>> adds(40);
     for (std::size_t s = 0; s < adds.size(); ++s) {
         const int k = s == 0 ? 4000 : (s % 3 == 0 ? 60 : 0);
-        for (int i = 0; i < k; ++i)
-            adds[s].push_back(
-                {u(rng) - 0.01, u(rng), u(rng), v(rng), v(rng), v(rng), 1e-6 * um(rng), rr(rng)});
+        // Up to 1.5 m/s (the fast limit 0.01 r_max / dt is 3 m/s up to step 25, 4.5 m/s after;
+        // collisions push some across it and back); every 40th at up to 40 m/s, fast.
+        for (int i = 0; i < k; ++i) {
+            const double c = i % 40 == 7 ? 8.0 : 0.3;
+            adds[s].push_back({u(rng) - 0.01, u(rng), u(rng), c * v(rng), c * v(rng), c * v(rng),
+                               1e-6 * um(rng), rr(rng)});
+        }
         if (s == 25) // larger than every particle so far: the lists are rebuilt
             adds[s].push_back({0.0, 0.01, 0.01, 0.0, 0.0, 0.0, 4e-6, 0.9e-3});
     }
@@ -363,11 +368,16 @@ TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
         const auto& s = P.state();
         const auto n = s.x.size();
         std::printf("[ measured ] Verlet lists, %d thread(s): %zu particles, %zu steps, %lld list "
-                    "builds, %lld pairs in contact at the last step (all pairs: %lld)\n",
+                    "builds, %lld insertions, %lld fast particle-steps, %lld pairs in contact at "
+                    "the last step (all pairs: %lld)\n",
                     threads, n, adds.size(), static_cast<long long>(P.list_builds()),
-                    static_cast<long long>(pairs), static_cast<long long>(ref_pairs));
-        EXPECT_GE(P.list_builds(), 4);
-        EXPECT_LE(P.list_builds(), 30);
+                    static_cast<long long>(P.list_insertions()),
+                    static_cast<long long>(P.fast_particle_steps()), static_cast<long long>(pairs),
+                    static_cast<long long>(ref_pairs));
+        EXPECT_GE(P.list_builds(), 3);
+        EXPECT_LE(P.list_builds(), 20);
+        EXPECT_GT(P.list_insertions(), 500); // added ones, and fast ones slow again
+        EXPECT_GT(P.fast_particle_steps(), 2000);
         EXPECT_GT(pairs, 100);
         EXPECT_EQ(pairs, ref_pairs);
         for (const auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz}) {

@@ -5,17 +5,18 @@
 //   F_i = sum_j F_ij (contact law of contact/particle_contact.hpp with x^n, v^{n-1/2}) + walls;
 //   v^{n+1/2} = v^{n-1/2} + dt_avg F/m;  x^{n+1} = x^n + dt v^{n+1/2}.
 // Pair search (step): Verlet lists. Each particle lists the particles within r_i + r_j + skin of
-// it (a hashed grid of cells 2 r_max + 2 skin over the particles' positions at the build,
-// sorted by cell key); the lists are rebuilt only when some particle has moved more than skin/2
-// since, when the particles were replaced, or when a new particle is larger than the build's
-// r_max. A particle added since the build (a conversion) gets its own list at the next step (the
-// pairs within r_k + r_j + 1.5 skin at that moment: the build's grid for the older particles,
-// a hash of the added ones for those), so a pair left out can never touch before the next
-// rebuild. Skin = clamp(20 v_max dt, 0.1 r_max, r_max) at the build. The lists are supersets of
-// the pairs in contact and every particle sums its pair forces in increasing partner index (the
-// older particles' partners added since the build are added after their lists, in increasing
-// index: the same order), so the forces do not depend on when the lists were built: a restart,
-// the thread count and the rebuild schedule give the same bits.
+// it (the grid below with cells 2 r_max + 2 skin); the lists are rebuilt only when some listed
+// particle has moved more than skin/2 since, when the particles were replaced, when a new
+// particle is larger than the build's r_max, or when many were inserted since. Between builds a
+// particle without a list (added by a conversion, or fast before) is inserted at the next step:
+// the pairs within r_k + r_j + 1.5 skin at that moment, so a pair left out can never touch before
+// the next build. Fast particles (moving more than kFastMove r_max per step: a few ejected at
+// km/s would otherwise set the skin and the rebuilds) are in no list; their pairs are searched
+// in the grid every step. Skin = clamp(20 v_max dt, 0.1 r_max, r_max) over the listed particles.
+// Every particle sums its pair forces in increasing partner index, whichever list or search
+// found the pair (the pairs its own list lacks arrive as extras, merged in order), so the forces
+// depend on the state only: a restart, the thread count, the rebuild schedule and which
+// particles are listed give the same bits.
 // Face search: a uniform grid of cells of edge 2 r_max over the particles' bounding box,
 // filled by a counting sort (stable, O(N)), the particle data gathered in cell order; each
 // particle gathers the forces of the particles in its 27 neighbour cells (9 contiguous row
@@ -32,6 +33,7 @@
 #include "r3d/contact/particle_contact.hpp"
 #include "r3d/contact/rigid_wall.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -110,6 +112,10 @@ public:
     std::int64_t contacts() const { return contacts_; }
     /// Verlet list builds so far (all particles' lists made anew), for tests and benchmarks.
     std::int64_t list_builds() const { return list_builds_; }
+    /// Particles listed between builds so far (added ones, and fast ones slow again).
+    std::int64_t list_insertions() const { return list_insertions_; }
+    /// Fast particles summed over the steps so far (searched every step, in no list).
+    std::int64_t fast_particle_steps() const { return fast_steps_; }
 
 private:
     /// Calls f(j) for every particle j in the 27 hashed cells around (x, y, z), cells of size
@@ -125,7 +131,8 @@ private:
     /// Verlet lists: (re)builds them for all particles, or lists the particles added since.
     void update_lists(double dt);
     void build_lists(double dt);
-    void insert_new();
+    /// Lists the slow particles that have none (added since the build, or fast before).
+    void insert_slow_unlisted();
     /// Calls f(q) for the grid positions q of the particles in the 27 cells around particle i's.
     template <class F>
     void each_grid_candidate(std::int64_t i, F&& f) const;
@@ -134,8 +141,21 @@ private:
     /// The grid's cell: 2 r_max, with Verlet lists 2 r_max + 2 skin (a particle added since the
     /// lists' build finds its partners within r_k + r_j + 1.5 skin in the 27 cells around it).
     double grid_cell() const { return 2.0 * r_max_ + (lists_valid_ ? 2.0 * skin_ : 0.0); }
-    /// Skin = this many steps of the fastest particle (clamped to [0.1, 1] r_max).
+    /// Skin = this many steps of the fastest listed particle (clamped to [0.1, 1] r_max).
     static constexpr double kSkinSteps = 20.0;
+
+public:
+    /// A particle moving more than this fraction of r_max per step is fast: in no list, its
+    /// pairs are searched every step (a few ejected at km/s would otherwise set the skin).
+    static constexpr double kFastMove = 0.01;
+
+private:
+    static constexpr std::uint8_t kBuilt = 0, kInserted = 1, kUnlisted = 2;
+    /// A pair force found outside the target's own list, added to its sum in partner order.
+    struct Extra {
+        std::int32_t target, partner;
+        std::array<double, 3> f;
+    };
     /// build_grid() unless the grid is current: built since the particles last moved, were added
     /// or replaced (face_contact and step in one cycle search the same x^n and v^{n-1/2}, and the
     /// two searches of a conversion the same x^{n+1}), so every search sees the same grid as if
@@ -190,16 +210,20 @@ private:
     // Verlet lists (see the header comment).
     bool lists_valid_ = false;
     double skin_ = 0.0, lcell_ = 0.0, list_rmax_ = 0.0, max_move_ = 0.0;
-    std::int64_t n_built_ = 0;    ///< particles [0, n_built_) have lists in lstart_ / lnb_
-    std::int64_t n_inserted_ = 0; ///< particles [n_built_, n_inserted_) have lists in new_nb_
-    std::int64_t list_builds_ = 0;
+    std::int64_t n_built_ = 0; ///< particles at the last build
+    std::int64_t list_builds_ = 0, list_insertions_ = 0, fast_steps_ = 0;
     std::vector<double> xr_, yr_, zr_;   ///< position at the build (added ones: at insertion)
     struct BlockLists {                  ///< the lists of one block of kBlock particles
         std::vector<std::int32_t> start; ///< [particles + 1] into nb
         std::vector<std::int32_t> nb;    ///< partners, ascending per particle
     };
     std::vector<BlockLists> lists_;
-    std::vector<std::vector<std::int32_t>> new_nb_; ///< [i - n_built_]: partners, ascending
+    std::vector<std::uint8_t> kind_; ///< per particle: kBuilt, kInserted or kUnlisted
+    std::vector<std::uint8_t> fast_; ///< per particle, this step
+    std::vector<std::int32_t> fast_list_, ins_, ins_slot_; ///< fast ones; inserted; slot in ins_nb_
+    std::vector<std::vector<std::int32_t>> ins_nb_;        ///< inserted ones' partners, ascending
+    std::vector<Extra> extras_, hit_;
+    std::vector<std::int32_t> ex_first_; ///< per particle: its first extra (-1: none)
 };
 
 } // namespace r3d::time
