@@ -39,6 +39,20 @@ std::uint64_t hash_cell(std::int64_t i, std::int64_t j, std::int64_t k) {
     return h ^ (h >> 29);
 }
 
+/// Barycentric coordinates (wv, ww) of the projection of r onto the plane of edges e1, e2 (the
+/// third is 1 - wv - ww; Ericson, Real-Time Collision Detection, 2005, sec. 3.4).
+inline void barycentric(const double e1[3], const double e2[3], const double r[3], double& wv,
+                        double& ww) {
+    const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+    const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+    const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+    const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
+    const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
+    const double den = d00 * d11 - d01 * d01;
+    wv = (d11 * d20 - d01 * d21) / den;
+    ww = (d00 * d21 - d01 * d20) / den;
+}
+
 } // namespace
 
 PenaltyContact::PenaltyContact(const ContactParams& p, const mesh::TetMesh& ref,
@@ -345,13 +359,8 @@ std::pair<std::int64_t, std::int64_t> PenaltyContact::check_lists(const NodeView
             const double d = (r[0] * nv[0] + r[1] * nv[1] + r[2] * nv[2]) / len;
             if (!(std::fabs(d) < face_dmax_[f]))
                 continue;
-            const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
-            const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-            const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-            const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
-            const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
-            const double den = d00 * d11 - d01 * d01;
-            const double wv = (d11 * d20 - d01 * d21) / den, ww = (d00 * d21 - d01 * d20) / den;
+            double wv, ww;
+            barycentric(e1, e2, r, wv, ww);
             if (wv < -0.05 || ww < -0.05 || 1.0 - wv - ww < -0.05)
                 continue;
             ++within;
@@ -568,16 +577,8 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                 const double d = r[0] * nv[0] + r[1] * nv[1] + r[2] * nv[2];
                 if (!(d > -face_dmax_[fc]) || !(d < face_dmax_[fc]))
                     continue;
-                // Barycentric coordinates of the projection (Ericson, Real-Time Collision
-                // Detection, 2005, sec. 3.4).
-                const double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
-                const double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-                const double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-                const double d20 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
-                const double d21 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
-                const double den = d00 * d11 - d01 * d01;
-                const double wv = (d11 * d20 - d01 * d21) / den;
-                const double ww = (d00 * d21 - d01 * d20) / den;
+                double wv, ww; // of the projection
+                barycentric(e1, e2, r, wv, ww);
                 const double wu = 1.0 - wv - ww;
                 // Faces are extended by 5 % of their altitudes beyond their edges: a node on the
                 // rim of a pressed face that the lateral (Poisson) strain carries slightly outside
