@@ -209,7 +209,7 @@ private:
     double cell_ = 0.0;
     // Verlet lists (see the header comment).
     bool lists_valid_ = false;
-    double skin_ = 0.0, lcell_ = 0.0, list_rmax_ = 0.0, max_move_ = 0.0;
+    double skin_ = 0.0, list_rmax_ = 0.0, max_move_ = 0.0;
     std::int64_t n_built_ = 0; ///< particles at the last build
     std::int64_t list_builds_ = 0, list_insertions_ = 0, fast_steps_ = 0;
     std::vector<double> xr_, yr_, zr_;   ///< position at the build (added ones: at insertion)
