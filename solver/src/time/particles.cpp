@@ -299,7 +299,7 @@ void ParticleSystem::build_grid() {
 }
 
 void ParticleSystem::ensure_grid() {
-    if (!grid_current_)
+    if (!grid_current_ || !(cell_ >= grid_cell())) // stale, or cells too small for the lists
         build_grid();
 }
 
@@ -360,8 +360,6 @@ void ParticleSystem::build_lists(double dt) {
     skin_ = std::clamp(kSkinSteps * std::sqrt(v2) * dt, 0.1 * r_max_, r_max_);
     list_rmax_ = r_max_;
     lists_valid_ = true;
-    if (!(cell_ >= grid_cell()))
-        grid_current_ = false;
     ensure_grid();
     xr_.assign(s.x.begin(), s.x.end());
     yr_.assign(s.y.begin(), s.y.end());
@@ -409,8 +407,6 @@ void ParticleSystem::insert_slow_unlisted() {
     // The grid of the current positions (cells >= 2 r_max + 2 skin) holds every pair within
     // r_k + r_j + 1.5 skin. A listed particle moves at most skin/2 from its build (or insertion)
     // position until the next build, and k as well, so a pair left out cannot touch before it.
-    if (!(cell_ >= grid_cell()))
-        grid_current_ = false;
     ensure_grid();
     std::vector<std::int32_t> mine;
     for (std::int64_t k = 0; k < n; ++k) {
@@ -531,8 +527,6 @@ double ParticleSystem::step(double dt, double dt_avg, double t_next,
             }
         }
         if (!fast_list_.empty()) {
-            if (!(cell_ >= grid_cell()))
-                grid_current_ = false;
             ensure_grid();
             for (const std::int32_t k : fast_list_) { // fast k: its own sum, the others' shares
                 hit_.clear();
