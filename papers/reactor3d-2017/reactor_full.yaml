@@ -3,6 +3,11 @@
 # UO2 fuel rods in steel cladding (region 3).
 end_time: 6.85e-4
 courant: 0.6
+# Selective mass scaling (solver/README.md "Mass scaling"): the few per cent of the elements whose
+# stable step is below 1.5e-7 s (the 2 mm reflector web outside the drum bores, the edges of the
+# B4C sectors and of the covers) get the inertia for that step; README.md "Full resolution with
+# mass scaling" has what it adds and changes. Delete the line for the unscaled run.
+mass_scaling: {time_step: 1.5e-7, max_added_mass: 0.005}
 output:
   interval: 2.5e-5          # 28 frames; frames at t = 0 and at the end always
   energy_every: 20

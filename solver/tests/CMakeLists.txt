@@ -20,6 +20,7 @@ r3d_add_gtest(NAME test_solver_physics
     LABEL unit)
 r3d_add_gtest(NAME test_solver_time
     SOURCES time/test_solver.cpp time/test_failure.cpp time/test_particle_faces.cpp
+            time/test_mass_scaling.cpp
     LIBS r3d
     LABEL unit)
 r3d_add_gtest(NAME test_solver_contact

@@ -13,6 +13,7 @@
 #include <csignal>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -108,7 +109,11 @@ RunSummary run_scene(const RunOptions& opt) {
     std::unique_ptr<time::Solver> solver;
     {
         Timers::Scope s(timers, id_setup);
-        solver = std::make_unique<time::Solver>(std::move(scene.model));
+        try {
+            solver = std::make_unique<time::Solver>(std::move(scene.model));
+        } catch (const std::invalid_argument& e) { // a model the solver refuses: name the scene
+            throw std::invalid_argument(fmt::format("{}: {}", scene.source_name, e.what()));
+        }
         if (restart)
             restore_checkpoint(opt.restart_path, *solver);
     }

@@ -383,7 +383,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     const Node root = Node::load_string(text, name);
     root.expect_keys({"end_time", "max_cycles", "courant", "dt_growth", "viscosity", "output",
                       "materials", "bodies", "walls", "symmetry", "velocity_bcs", "contact",
-                      "gravity", "energy_check", "particles"});
+                      "gravity", "energy_check", "particles", "mass_scaling"});
     Scene sc;
     sc.source_name = name;
     sc.resolved_yaml = root.dump();
@@ -400,6 +400,12 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
         log::warn("{}: courant = {:g} exceeds the stability limit 1: expect a blow-up",
                   root["courant"].where(), model.courant);
     model.dt_growth = root.number_or("dt_growth", 1.1, Range::closed(1.0, 2.0));
+    if (auto ms = root.optional("mass_scaling")) {
+        ms->expect_keys({"time_step", "max_added_mass"});
+        model.mass_scaling_dt = ms->number("time_step", Range::positive());
+        model.mass_scaling_max_added =
+            ms->number_or("max_added_mass", 0.01, Range::closed(0.0, 1.0));
+    }
     if (auto v = root.optional("viscosity")) {
         v->expect_keys({"linear", "quadratic"});
         model.viscosity.linear = v->number_or("linear", 0.06, Range::non_negative());

@@ -217,6 +217,12 @@ Solver::Solver(Model model) : model_(std::move(model)) {
             break;
         }
     nodes_.mass.assign(nn, 0.0);
+    const double ms_target = model_.mass_scaling_dt;
+    if (ms_target > 0.0) {
+        inertia_.assign(ne, 1.0);
+        dt_scale_.assign(ne, 1.0);
+    }
+    double s_max = 1.0;
     for (std::size_t e = 0; e < ne; ++e) {
         const auto& mat = model_.materials[E.material[e]];
         // physics::tet_volume, compiled with the cycle's own flags (mesh::signed_volume is the
@@ -230,8 +236,40 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         mat.eos->evaluate({&rho, 1}, {&en, 1}, {&p, 1}, {&c, 1});
         E.pressure[e] = p;
         E.sound_speed[e] = c;
-        for (int a = 0; a < 4; ++a) // lumped mass: a quarter of the element's mass per corner
-            nodes_.mass[m.tets[4 * e + a]] += 0.25 * E.mass[e];
+        if (ms_target > 0.0) {
+            // The element's step on the undeformed mesh, as the first step below.
+            double h = 1.0;
+            (void)physics::tet_geometry(cx, cy, cz, &h);
+            const double cL =
+                std::sqrt(c * c + 4.0 * mat.strength->shear_modulus() / (3.0 * mat.rho0));
+            const double dte = model_.courant * h / cL;
+            if (dte < ms_target) {
+                dt_scale_[e] = ms_target / dte;
+                inertia_[e] = dt_scale_[e] * dt_scale_[e];
+                added_mass_initial_ += (inertia_[e] - 1.0) * E.mass[e];
+                s_max = std::max(s_max, inertia_[e]);
+                ++scaled_count_;
+            }
+        }
+        for (int a = 0; a < 4; ++a) // lumped mass: a quarter of the element's inertia per corner
+            nodes_.mass[m.tets[4 * e + a]] += 0.25 * inertia(e);
+    }
+    if (ms_target > 0.0) {
+        double total = 0.0;
+        for (std::size_t e = 0; e < ne; ++e)
+            total += E.mass[e];
+        const double frac = added_mass_initial_ / total;
+        if (frac > model_.mass_scaling_max_added)
+            throw std::invalid_argument(fmt::format(
+                "mass_scaling: time_step = {:g} s would add {:.4g} % of the mass ({} of {} "
+                "elements scaled, up to {:.3g}x), above max_added_mass = {:g}; lower time_step "
+                "or raise max_added_mass",
+                ms_target, 100.0 * frac, scaled_count_, ne, s_max, model_.mass_scaling_max_added));
+        log::info("mass scaling to dt = {:.4e} s: {} of {} elements ({:.3g} %), added inertia "
+                  "{:.4g} kg = {:.4g} % of the mass, up to {:.3g}x an element's",
+                  ms_target, scaled_count_, ne,
+                  100.0 * static_cast<double>(scaled_count_) / static_cast<double>(ne),
+                  added_mass_initial_, 100.0 * frac, s_max);
     }
     for (std::size_t a = 0; a < nn; ++a)
         if (!(nodes_.mass[a] > 0.0))
@@ -383,7 +421,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         const double rho = E.mass[e] / E.volume[e];
         const double cL = std::sqrt(E.sound_speed[e] * E.sound_speed[e] +
                                     4.0 * mat.strength->shear_modulus() / (3.0 * rho));
-        const double dte = h / cL;
+        const double dte = (dt_scale_.empty() ? h : dt_scale_[e] * h) / cL;
         if (dte < dt_min) {
             dt_min = dte;
             limiting_ = {static_cast<std::int64_t>(e), model_.courant * dte};
@@ -901,6 +939,14 @@ void Solver::element_pass() {
             if (alive[i])
                 for (int r = 0; r < 12; ++r)
                     corner_force[12 * i + r] = fl[r][i];
+        // The step's length scale: h, or sqrt(s_e) h with mass scaling.
+        const double* hs = h;
+        double h_scaled[kChunk];
+        if (!dt_scale_.empty()) {
+            for (std::int32_t i = 0; i < n; ++i)
+                h_scaled[i] = h[i] * dt_scale_[static_cast<std::size_t>(ch.begin + i)];
+            hs = h_scaled;
+        }
         if (fail.enabled) {
             for (std::int32_t i = 0; i < n; ++i) {
                 const std::int64_t e = ch.begin + i;
@@ -923,7 +969,7 @@ void Solver::element_pass() {
                 in.dt = dt;
                 auto cause = physics::evaluate_failure(fail, in, E.damage[e], E.tuler_butcher[e]);
                 if (!cause && distortion_fails &&
-                    model_.courant * (h[i] / den[i]) < fail.dt_ratio * dt_initial_)
+                    model_.courant * (hs[i] / den[i]) < fail.dt_ratio * dt_initial_)
                     cause = physics::kDistortion;
                 if (cause) {
                     E.failure_cause[e] = cause;
@@ -949,8 +995,8 @@ void Solver::element_pass() {
             }
             if (E.failure_cause[e])
                 continue; // converted after the pass: not in the time-step minimum
-            if (h[i] * den_min < h_min * den[i]) {
-                h_min = h[i];
+            if (hs[i] * den_min < h_min * den[i]) {
+                h_min = hs[i];
                 den_min = den[i];
                 argmin = e;
             }
@@ -1142,7 +1188,9 @@ Energies Solver::energies() const {
             const double me = elems_.mass[e] * elems_.energy[e];
             part += me;
             half_part += me - 0.5 * elems_.de_scheme[e];
-            mv += density(static_cast<std::size_t>(e)) * elems_.vbar[e];
+            mv += inertia_.empty()
+                      ? density(static_cast<std::size_t>(e)) * elems_.vbar[e]
+                      : density(static_cast<std::size_t>(e)) * elems_.vbar[e] * inertia_[e];
         }
         ie += part;
         ie_half += half_part;
@@ -1363,7 +1411,7 @@ void Solver::node_mass_from_alive(std::int64_t a) {
         const auto e = csr_entry_[i] / 4;
         if (!elems_.alive[e])
             continue;
-        m += 0.25 * elems_.mass[e];
+        m += 0.25 * inertia(static_cast<std::size_t>(e));
         if (any_averaged_ && node_vol0_[a] != 0.0)
             v0 += volume0_[e];
     }
@@ -1410,7 +1458,7 @@ void Solver::convert_failed() {
             double k_nodes = 0.0;
             for (int a = 0; a < 4; ++a) {
                 const auto k = conn[4 * e + a];
-                k_nodes += 0.5 * 0.25 * E.mass[e] *
+                k_nodes += 0.5 * 0.25 * inertia(static_cast<std::size_t>(e)) *
                            (N.vx[k] * N.vx[k] + N.vy[k] * N.vy[k] + N.vz[k] * N.vz[k]);
                 x[a] = N.x[k];
                 y[a] = N.y[k];
@@ -1624,6 +1672,14 @@ void Solver::rebuild_after_restore() {
             particle_surface_ = contact::build_surface(model_.mesh, {}, elems_.alive);
         set_particle_faces();
     }
+}
+
+double Solver::added_mass() const {
+    double m = 0.0;
+    for (std::size_t e = 0; e < inertia_.size(); ++e)
+        if (elems_.alive[e])
+            m += (inertia_[e] - 1.0) * elems_.mass[e];
+    return m;
 }
 
 double Solver::total_mass() const {

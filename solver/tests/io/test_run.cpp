@@ -233,6 +233,19 @@ TEST(Run, RestartedRunWithParticlesIsBitwiseIdentical) {
                              "particles", 17, true);
 }
 
+// With selective mass scaling (every element's inertia x 1.31 here): the scaled node masses are
+// re-derived from the scene on restart, and the run continues bit for bit.
+TEST(Run, RestartedMassScaledRunWithParticlesIsBitwiseIdentical) {
+    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/fragment_small.yaml"));
+    const std::string key = "courant: 0.6\n";
+    const auto p = text.find(key);
+    ASSERT_NE(p, std::string::npos);
+    text.insert(p + key.size(), "mass_scaling: {time_step: 1.2e-7, max_added_mass: 0.5}\n");
+    const auto path = (r3d::test::temp_dir() / "r3d_fragment_ms.yaml").string();
+    std::ofstream(path) << text;
+    expect_restart_identical(path, "mass_scaling", 17, true);
+}
+
 // benchmarks/scenes/fragmenting_plate.yaml: >= 10% of the elements become particles; the last
 // energy record carries converted and particles and closes the balance to 1%; mass is kept.
 TEST(Run, FragmentingPlateConvertsAndClosesTheBalance) {

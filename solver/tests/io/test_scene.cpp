@@ -122,6 +122,25 @@ TEST(Scene, UnknownKeysAndBadChoicesAreRejected) {
     EXPECT_NE(msg.find("courant: must be in (0, 4], got 4.5"), std::string::npos) << msg;
 }
 
+TEST(Scene, MassScalingIsParsedAndItsBadValuesAreNamed) {
+    const auto sc = parse_scene(
+        replace(kScene, "courant: 0.5", "courant: 0.5\nmass_scaling: {time_step: 2.0e-7}"),
+        "s.yaml", ".");
+    EXPECT_EQ(sc.model.mass_scaling_dt, 2.0e-7);
+    EXPECT_EQ(sc.model.mass_scaling_max_added, 0.01);                         // the default
+    EXPECT_EQ(parse_scene(kScene, "s.yaml", ".").model.mass_scaling_dt, 0.0); // off
+    auto msg = error_of(
+        replace(kScene, "courant: 0.5", "courant: 0.5\nmass_scaling: {time_step: -1.0e-7}"));
+    EXPECT_NE(msg.find("mass_scaling.time_step: must be > 0, got -1e-07"), std::string::npos)
+        << msg;
+    msg = error_of(replace(kScene, "courant: 0.5",
+                           "courant: 0.5\nmass_scaling: {time_step: 1.0e-7, max_added_mass: 2}"));
+    EXPECT_NE(msg.find("mass_scaling.max_added_mass: must be in [0, 1], got 2"), std::string::npos)
+        << msg;
+    msg = error_of(replace(kScene, "courant: 0.5", "courant: 0.5\nmass_scaling: {dt: 1.0e-7}"));
+    EXPECT_NE(msg.find("mass_scaling.dt: unknown field 'dt'"), std::string::npos) << msg;
+}
+
 TEST(Scene, InvertedElementInMeshFileIsNamedWithBodyAndElement) {
     const auto dir = r3d::test::temp_dir() / "r3d_test_scene";
     std::filesystem::create_directories(dir);

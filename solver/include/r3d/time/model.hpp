@@ -84,6 +84,15 @@ struct Model {
     double courant = 0.6;       ///< dt = courant * min_e dt_e, -
     double dt_growth = 1.1;     ///< dt^{n+1/2} <= dt_growth * dt^{n-1/2}, -
     double dt_min_ratio = 1e-6; ///< dt below dt_min_ratio * initial dt is a blow-up, -
+    /// Selective mass scaling (0: off). Every element whose stable step courant * dt_e on the
+    /// undeformed mesh is below this target gets the inertia s_e m_e, s_e = (target / (courant
+    /// dt_e))^2, in its nodes' lumped masses, so that its step is the target; its density, EOS,
+    /// strength and failure keep the physical mass m_e. The added inertia leaves with the
+    /// element when it becomes a particle (which carries m_e). Zero cost when off. s.
+    double mass_scaling_dt = 0.0;
+    /// The largest added inertia sum (s_e - 1) m_e accepted, as a fraction of the total mass;
+    /// above it the solver refuses to start (std::invalid_argument), -.
+    double mass_scaling_max_added = 0.01;
     /// |total_error_rel| above this at an energy check is a blow-up (an instability that inverts
     /// no element still breaks the energy balance, which is otherwise exact to round-off); 0: off.
     double energy_check = 0.01;

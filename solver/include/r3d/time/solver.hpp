@@ -18,7 +18,10 @@
 //                written per element (no scatter: deterministic, no atomics)
 //   time step    dt_e = h_e / (Q + sqrt(Q^2 + c_L^2)),  h_e = min altitude = 3V/A_max,
 //                c_L^2 = c^2 + 4G/(3 rho), Q the viscosity term; dt^{n+3/2} = min(courant min_e
-//                dt_e, dt_growth dt^{n+1/2}); the limiting element is kept.
+//                dt_e, dt_growth dt^{n+1/2}); the limiting element is kept. With selective
+//                mass scaling (Model::mass_scaling_dt) dt_e = sqrt(s_e) h_e / den: the inertia
+//                s_e m_e slows the element's waves by sqrt(s_e) and its viscous term by s_e,
+//                so sqrt(s_e) h_e / den is a lower bound of its step.
 // Both passes are OpenMP loops over fixed blocks; sums (energies) are taken per block and added
 // in block order, so results are bitwise identical for any thread count. Nothing is allocated
 // inside the cycle: all arrays are sized at construction.
@@ -187,7 +190,17 @@ public:
     /// Elements converted to particles so far.
     std::int64_t failed_elements() const { return failed_count_; }
     /// Total mass (nodes + particles) and momentum (nodes at v^{n-1/2} + particles), kg, kg m/s.
+    /// With mass scaling the nodes' masses include the added inertia (added_mass()).
     double total_mass() const;
+    /// Selective mass scaling (Model::mass_scaling_dt): the elements it scaled, and the inertia
+    /// sum (s_e - 1) m_e it added at t = 0 and over the elements still alive, kg (0 when off).
+    std::int64_t mass_scaled_elements() const { return scaled_count_; }
+    double added_mass_initial() const { return added_mass_initial_; }
+    double added_mass() const;
+    /// The inertia that element e lumps into its nodes: m_e, or s_e m_e with mass scaling, kg.
+    double inertia(std::size_t e) const {
+        return inertia_.empty() ? elems_.mass[e] : elems_.mass[e] * inertia_[e];
+    }
     void total_momentum(double p[3]) const;
 
     /// Books the cycle's phases ("nodes: gather, integrate, walls", "elements: kinematics,
@@ -292,6 +305,11 @@ private:
     bool face_contact_ = false;     ///< failure somewhere and a particle contact law
     bool reactions_active_ = false; ///< during the node pass of a step with contacts
     double face_node_mass_ = 0.0;   ///< min m_e/4: the lightest node a particle can hit
+    // Selective mass scaling (empty when off: the cycle then reads none of it).
+    std::vector<double> inertia_;  ///< s_e >= 1 per element
+    std::vector<double> dt_scale_; ///< sqrt(s_e): the element's step is sqrt(s_e) h / den
+    std::int64_t scaled_count_ = 0;
+    double added_mass_initial_ = 0.0;
     std::vector<contact::SurfaceTriangle> surface_;
     std::vector<std::int32_t> face_nbr_; ///< contact::face_neighbours (failure and any contact)
     /// The particles' surface when there is no penalty contact (else the contact's surface).
