@@ -441,8 +441,25 @@ void ParticleSystem::update_lists(double dt) {
     // Fast particles (|v| dt > kFastMove r_max; a few ejected at km/s would make the skin and
     // the rebuilds follow them) are in no list: their pairs are searched every step. A listed
     // particle that turns fast leaves the lists; when it is slow again it is inserted anew.
+    const auto old = static_cast<std::int64_t>(kind_.size());
+    const bool rebuild = !lists_valid_ || max_move_ > 0.5 * skin_ || r_max_ > list_rmax_ ||
+                         static_cast<std::int64_t>(ins_.size()) + (n - old) >
+                             std::max<std::int64_t>(1024, n_built_ / 4);
+    if (rebuild) { // the fast speed for the lists about to be built
+        auto& v2 = speed2_;
+        v2.resize(static_cast<std::size_t>(n));
+        for (std::int64_t i = 0; i < n; ++i)
+            v2[i] = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i];
+        const auto k = static_cast<std::int64_t>(kListedShare * static_cast<double>(n));
+        double q = 0.0;
+        if (n > 0) {
+            std::nth_element(v2.begin(), v2.begin() + std::min(k, n - 1), v2.end());
+            q = std::sqrt(v2[static_cast<std::size_t>(std::min(k, n - 1))]);
+        }
+        v_cut_ = std::clamp(q, kFastMove * r_max_ / dt, kFastMoveMax * r_max_ / dt);
+    }
     fast_.resize(n);
-    const double lim = kFastMove * r_max_ / dt;
+    const double lim = std::max(v_cut_, kFastMove * r_max_ / dt);
     fast_list_.clear();
     for (std::int64_t i = 0; i < n; ++i) {
         fast_[i] = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i] > lim * lim;
@@ -450,10 +467,7 @@ void ParticleSystem::update_lists(double dt) {
             fast_list_.push_back(static_cast<std::int32_t>(i));
     }
     fast_steps_ += static_cast<std::int64_t>(fast_list_.size());
-    const auto old = static_cast<std::int64_t>(kind_.size());
-    if (!lists_valid_ || max_move_ > 0.5 * skin_ || r_max_ > list_rmax_ ||
-        static_cast<std::int64_t>(ins_.size()) + (n - old) >
-            std::max<std::int64_t>(1024, n_built_ / 4)) {
+    if (rebuild) {
         build_lists(dt);
         return;
     }

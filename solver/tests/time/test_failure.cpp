@@ -290,7 +290,7 @@ TEST(Particles, CellListMatchesBruteForce) {
 
 // The Verlet lists over many steps, with particles added between steps (as conversions do),
 // fast particles (in no list: every 40th, and the slow ones that collisions push across the
-// limit of 0.01 r_max per step and back) and rebuilds (moves beyond the skin, a larger particle),
+// build's speed cut and back) and rebuilds (moves beyond the skin, a larger particle),
 // give bit for bit the all-pairs sum in increasing partner index, on 1 and 2 threads: the forces do
 // not depend on when the lists were built nor on which particles are listed.
 TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
@@ -303,8 +303,9 @@ TEST(Particles, VerletListsGiveTheAllPairsSumBitForBitWithAdditions) {
     std::vector<std::vector<Add>> adds(40);
     for (std::size_t s = 0; s < adds.size(); ++s) {
         const int k = s == 0 ? 4000 : (s % 3 == 0 ? 60 : 0);
-        // Up to 1.5 m/s (the fast limit 0.01 r_max / dt is 3 m/s up to step 25, 4.5 m/s after;
-        // collisions push some across it and back); every 40th at up to 40 m/s, fast.
+        // Up to 1.5 m/s; every 40th at up to 40 m/s, fast (the cut, the 99th percentile of the
+        // speeds within 0.01 ... 0.05 r_max / dt, is 3 ... 15 m/s up to step 25, 4.5 ... 22.5 m/s
+        // after; collisions push some across it and back).
         for (int i = 0; i < k; ++i) {
             const double c = i % 40 == 7 ? 8.0 : 0.3;
             adds[s].push_back({u(rng) - 0.01, u(rng), u(rng), c * v(rng), c * v(rng), c * v(rng),

@@ -10,9 +10,10 @@
 // particle is larger than the build's r_max, or when many were inserted since. Between builds a
 // particle without a list (added by a conversion, or fast before) is inserted at the next step:
 // the pairs within r_k + r_j + 1.5 skin at that moment, so a pair left out can never touch before
-// the next build. Fast particles (moving more than kFastMove r_max per step: a few ejected at
-// km/s would otherwise set the skin and the rebuilds) are in no list; their pairs are searched
-// in the grid every step. Skin = clamp(20 v_max dt, 0.1 r_max, r_max) over the listed particles.
+// the next build. Fast particles (faster than v_cut: the 99th percentile of the speeds at the
+// build, kept within 0.01 ... 0.05 r_max per step; a few ejected at km/s would otherwise set the
+// skin and the rebuilds) are in no list; their pairs are searched in the grid every step.
+// Skin = clamp(20 v_max dt, 0.1 r_max, r_max) over the listed particles.
 // Every particle sums its pair forces in increasing partner index, whichever list or search
 // found the pair (the pairs its own list lacks arrive as extras, merged in order), so the forces
 // depend on the state only: a restart, the thread count, the rebuild schedule and which
@@ -145,9 +146,12 @@ private:
     static constexpr double kSkinSteps = 20.0;
 
 public:
-    /// A particle moving more than this fraction of r_max per step is fast: in no list, its
-    /// pairs are searched every step (a few ejected at km/s would otherwise set the skin).
-    static constexpr double kFastMove = 0.01;
+    /// A particle moving more than v_cut dt per step is fast: in no list, its pairs are searched
+    /// every step (a few ejected at km/s would otherwise set the skin). v_cut, set at each build:
+    /// the speed below which kListedShare of the particles are, within [kFastMove, kFastMoveMax]
+    /// r_max / dt (a body of particles falling at 200 m/s must not make most of them fast when
+    /// the step is long).
+    static constexpr double kFastMove = 0.01, kFastMoveMax = 0.05, kListedShare = 0.99;
 
 private:
     static constexpr std::uint8_t kBuilt = 0, kInserted = 1, kUnlisted = 2;
@@ -210,7 +214,9 @@ private:
     // Verlet lists (see the header comment).
     bool lists_valid_ = false;
     double skin_ = 0.0, list_rmax_ = 0.0, max_move_ = 0.0;
-    std::int64_t n_built_ = 0; ///< particles at the last build
+    double v_cut_ = 0.0;         ///< fast above this speed (set at each build), m/s
+    std::vector<double> speed2_; ///< scratch: |v|^2 per particle at a build
+    std::int64_t n_built_ = 0;   ///< particles at the last build
     std::int64_t list_builds_ = 0, list_insertions_ = 0, fast_steps_ = 0;
     std::vector<double> xr_, yr_, zr_;   ///< position at the build (added ones: at insertion)
     struct BlockLists {                  ///< the lists of one block of kBlock particles
