@@ -4,7 +4,8 @@
     scripts/resolution_study.py --run LABEL OUT_DIR [LOG ...] [--run ...] [--times 25,50,100,685]
 
 Each --run names one resolution: its output directory (results.h5, fragments.jsonl,
-energy.jsonl, as written by `reactor3d run`) and the run's log file(s) (the `first failure of
+energy.jsonl, as written by `reactor3d run`; DIR1+DIR2 for a run continued with `--restart ...
+-o DIR2`, whose records and frames are merged) and the run's log file(s) (the `first failure of
 material ...` and `mesh: ...` lines; for a restarted run give the first segment's log, which has
 them). Prints to stdout, for every run side by side:
   - the mesh (tets, h, mass, elements and mass per material) and the first failure per
@@ -63,6 +64,17 @@ def parse_logs(paths):
     return first, mesh
 
 
+def merge_records(lists):
+    """The records of several segments by time; a time already seen is skipped."""
+    seen, out = set(), []
+    for records in lists:
+        for r in records:
+            if r["t"] not in seen:
+                seen.add(r["t"])
+                out.append(r)
+    return sorted(out, key=lambda r: r["t"])
+
+
 def tet_volumes(pos, tets):
     a, b, c, d = (pos[tets[:, i]] for i in range(4))
     return np.abs(np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)) / 6.0
@@ -72,9 +84,13 @@ class Run:
     def __init__(self, label, out, logs, cover_r, cover_z):
         self.label, self.out = label, out
         self.first, self.mesh = parse_logs(logs)
-        self.energy = read_jsonl(os.path.join(out, "energy.jsonl"))
-        self.frags = read_jsonl(os.path.join(out, "fragments.jsonl"))
-        self.h5 = h5py.File(os.path.join(out, "results.h5"), "r")
+        # OUT_DIR may be segments DIR1+DIR2+... (a run continued with --restart -o DIR2): their
+        # energy and fragment records and frames are merged (the earliest record of a time wins).
+        dirs = out.split("+")
+        self.energy = merge_records(read_jsonl(os.path.join(d, "energy.jsonl")) for d in dirs)
+        self.frags = merge_records(read_jsonl(os.path.join(d, "fragments.jsonl")) for d in dirs)
+        files = [h5py.File(os.path.join(d, "results.h5"), "r") for d in dirs]
+        self.h5 = files[0]
         scene = yaml.safe_load(self.h5["scene"][()].decode())
         self.names = list(scene["materials"].keys())
         p = scene.get("particles") or {}
@@ -93,7 +109,10 @@ class Run:
         c = pos0[tets].mean(axis=1)  # initial centroids
         be = self.names.index("Be") if "Be" in self.names else -1
         self.cover = (self.mat == be) & (np.hypot(c[:, 0], c[:, 1]) < cover_r) & (c[:, 2] < cover_z)
-        self.frames = {float(g.attrs["time"]): g for g in self.h5["frames"].values()}
+        self.frames = {}
+        for f in files:
+            for g in f["frames"].values():
+                self.frames.setdefault(float(g.attrs["time"]), g)
 
     def frame(self, t_us):
         best = min(self.frames, key=lambda t: abs(t - t_us * 1e-6))
