@@ -412,6 +412,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
 
     // First time step from the undeformed mesh (no viscosity yet): h / c_L.
     double dt_min = std::numeric_limits<double>::infinity();
+    std::vector<double> own(ne); // each element's own step courant h / c_L (before any scaling)
     for (std::size_t e = 0; e < ne; ++e) {
         double x[4], y[4], z[4];
         mesh_corners(m, e, x, y, z);
@@ -421,11 +422,23 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         const double rho = E.mass[e] / E.volume[e];
         const double cL = std::sqrt(E.sound_speed[e] * E.sound_speed[e] +
                                     4.0 * mat.strength->shear_modulus() / (3.0 * rho));
+        own[e] = model_.courant * h / cL;
         const double dte = (dt_scale_.empty() ? h : dt_scale_[e] * h) / cL;
         if (dte < dt_min) {
             dt_min = dte;
             limiting_ = {static_cast<std::int64_t>(e), model_.courant * dte};
         }
+    }
+    if (ne > 0) { // the distribution a mass_scaling.time_step is chosen from
+        auto q = [&](double f) {
+            const auto k = static_cast<std::ptrdiff_t>(f * static_cast<double>(ne - 1));
+            std::nth_element(own.begin(), own.begin() + k, own.end());
+            return own[static_cast<std::size_t>(k)];
+        };
+        const double q0 = q(0.0), q4 = q(1e-4), q2 = q(1e-2), q50 = q(0.5);
+        log::info("element steps courant h / c_L on the undeformed mesh: min {:.3e} s, 0.01 % "
+                  "{:.3e}, 1 % {:.3e}, median {:.3e}",
+                  q0, q4, q2, q50);
     }
     dt_next_ = model_.courant * dt_min;
     dt_prev_ = 0.0;
