@@ -438,9 +438,10 @@ void ParticleSystem::insert_slow_unlisted() {
 
 void ParticleSystem::update_lists(double dt) {
     const auto n = static_cast<std::int64_t>(s_.size());
-    // Fast particles (|v| dt > kFastMove r_max; a few ejected at km/s would make the skin and
-    // the rebuilds follow them) are in no list: their pairs are searched every step. A listed
-    // particle that turns fast leaves the lists; when it is slow again it is inserted anew.
+    // Fast particles (faster than v_cut_, set at each build; a few ejected at km/s would make
+    // the skin and the rebuilds follow them) are in no list: their pairs are searched every
+    // step. A listed particle that turns fast leaves the lists; when it is slow again it is
+    // inserted anew. Which particles are fast changes the cost only, never the bits.
     const auto old = static_cast<std::int64_t>(kind_.size());
     const bool rebuild = !lists_valid_ || max_move_ > 0.5 * skin_ || r_max_ > list_rmax_ ||
                          static_cast<std::int64_t>(ins_.size()) + (n - old) >
