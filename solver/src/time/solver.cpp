@@ -219,7 +219,6 @@ Solver::Solver(Model model) : model_(std::move(model)) {
     nodes_.mass.assign(nn, 0.0);
     const double ms_target = model_.mass_scaling_dt;
     if (ms_target > 0.0) {
-        inertia_.assign(ne, 1.0);
         dt_scale_.assign(ne, 1.0);
     }
     double s_max = 1.0;
@@ -245,9 +244,8 @@ Solver::Solver(Model model) : model_(std::move(model)) {
             const double dte = model_.courant * h / cL;
             if (dte < ms_target) {
                 dt_scale_[e] = ms_target / dte;
-                inertia_[e] = dt_scale_[e] * dt_scale_[e];
-                added_mass_initial_ += (inertia_[e] - 1.0) * E.mass[e];
-                s_max = std::max(s_max, inertia_[e]);
+                added_mass_initial_ += (scale2(e) - 1.0) * E.mass[e];
+                s_max = std::max(s_max, scale2(e));
                 ++scaled_count_;
             }
         }
@@ -1201,9 +1199,9 @@ Energies Solver::energies() const {
             const double me = elems_.mass[e] * elems_.energy[e];
             part += me;
             half_part += me - 0.5 * elems_.de_scheme[e];
-            mv += inertia_.empty()
-                      ? density(static_cast<std::size_t>(e)) * elems_.vbar[e]
-                      : density(static_cast<std::size_t>(e)) * elems_.vbar[e] * inertia_[e];
+            mv += dt_scale_.empty() ? density(static_cast<std::size_t>(e)) * elems_.vbar[e]
+                                    : density(static_cast<std::size_t>(e)) * elems_.vbar[e] *
+                                          scale2(static_cast<std::size_t>(e));
         }
         ie += part;
         ie_half += half_part;
@@ -1689,9 +1687,9 @@ void Solver::rebuild_after_restore() {
 
 double Solver::added_mass() const {
     double m = 0.0;
-    for (std::size_t e = 0; e < inertia_.size(); ++e)
+    for (std::size_t e = 0; e < dt_scale_.size(); ++e)
         if (elems_.alive[e])
-            m += (inertia_[e] - 1.0) * elems_.mass[e];
+            m += (scale2(e) - 1.0) * elems_.mass[e];
     return m;
 }
 

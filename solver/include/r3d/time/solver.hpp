@@ -199,7 +199,7 @@ public:
     double added_mass() const;
     /// The inertia that element e lumps into its nodes: m_e, or s_e m_e with mass scaling, kg.
     double inertia(std::size_t e) const {
-        return inertia_.empty() ? elems_.mass[e] : elems_.mass[e] * inertia_[e];
+        return dt_scale_.empty() ? elems_.mass[e] : elems_.mass[e] * scale2(e);
     }
     void total_momentum(double p[3]) const;
 
@@ -306,8 +306,8 @@ private:
     bool reactions_active_ = false; ///< during the node pass of a step with contacts
     double face_node_mass_ = 0.0;   ///< min m_e/4: the lightest node a particle can hit
     // Selective mass scaling (empty when off: the cycle then reads none of it).
-    std::vector<double> inertia_;  ///< s_e >= 1 per element
-    std::vector<double> dt_scale_; ///< sqrt(s_e): the element's step is sqrt(s_e) h / den
+    std::vector<double> dt_scale_; ///< sqrt(s_e) >= 1: the element's step is sqrt(s_e) h / den
+    double scale2(std::size_t e) const { return dt_scale_[e] * dt_scale_[e]; } ///< s_e
     std::int64_t scaled_count_ = 0;
     double added_mass_initial_ = 0.0;
     std::vector<contact::SurfaceTriangle> surface_;
