@@ -218,10 +218,12 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         }
     nodes_.mass.assign(nn, 0.0);
     const double ms_target = model_.mass_scaling_dt;
-    if (ms_target > 0.0) {
+    if (ms_target > 0.0)
         dt_scale_.assign(ne, 1.0);
-    }
     double s_max = 1.0;
+    // Each element's own step on the undeformed mesh, h / c_L (no viscosity yet): for the mass
+    // scaling, the first step and the log of its distribution.
+    std::vector<double> own(ne);
     for (std::size_t e = 0; e < ne; ++e) {
         const auto& mat = model_.materials[E.material[e]];
         // physics::tet_volume, compiled with the cycle's own flags (mesh::signed_volume is the
@@ -235,13 +237,14 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         mat.eos->evaluate({&rho, 1}, {&en, 1}, {&p, 1}, {&c, 1});
         E.pressure[e] = p;
         E.sound_speed[e] = c;
-        if (ms_target > 0.0) {
-            // The element's step on the undeformed mesh, as the first step below.
-            double h = 1.0;
+        {
+            double h = 1.0; // the smallest altitude, as in element_pass
             (void)physics::tet_geometry(cx, cy, cz, &h);
-            const double cL =
-                std::sqrt(c * c + 4.0 * mat.strength->shear_modulus() / (3.0 * mat.rho0));
-            const double dte = model_.courant * h / cL;
+            const double rho_e = E.mass[e] / E.volume[e];
+            own[e] = h / std::sqrt(c * c + 4.0 * mat.strength->shear_modulus() / (3.0 * rho_e));
+        }
+        if (ms_target > 0.0) {
+            const double dte = model_.courant * own[e];
             if (dte < ms_target) {
                 dt_scale_[e] = ms_target / dte;
                 added_mass_initial_ += (scale2(e) - 1.0) * E.mass[e];
@@ -408,20 +411,10 @@ Solver::Solver(Model model) : model_(std::move(model)) {
     for (std::size_t a = 0; a < nn; ++a)
         constrain(a, 0.0, nodes_.vx[a], nodes_.vy[a], nodes_.vz[a]);
 
-    // First time step from the undeformed mesh (no viscosity yet): h / c_L.
+    // First time step: the smallest (scaled) own step.
     double dt_min = std::numeric_limits<double>::infinity();
-    std::vector<double> own(ne); // each element's own step courant h / c_L (before any scaling)
     for (std::size_t e = 0; e < ne; ++e) {
-        double x[4], y[4], z[4];
-        mesh_corners(m, e, x, y, z);
-        double h = 1.0; // the smallest altitude, as in element_pass
-        (void)physics::tet_geometry(x, y, z, &h);
-        const auto& mat = model_.materials[E.material[e]];
-        const double rho = E.mass[e] / E.volume[e];
-        const double cL = std::sqrt(E.sound_speed[e] * E.sound_speed[e] +
-                                    4.0 * mat.strength->shear_modulus() / (3.0 * rho));
-        own[e] = model_.courant * h / cL;
-        const double dte = (dt_scale_.empty() ? h : dt_scale_[e] * h) / cL;
+        const double dte = dt_scale_.empty() ? own[e] : dt_scale_[e] * own[e];
         if (dte < dt_min) {
             dt_min = dte;
             limiting_ = {static_cast<std::int64_t>(e), model_.courant * dte};
@@ -431,7 +424,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         auto q = [&](double f) {
             const auto k = static_cast<std::ptrdiff_t>(f * static_cast<double>(ne - 1));
             std::nth_element(own.begin(), own.begin() + k, own.end());
-            return own[static_cast<std::size_t>(k)];
+            return model_.courant * own[static_cast<std::size_t>(k)];
         };
         const double q0 = q(0.0), q4 = q(1e-4), q2 = q(1e-2), q50 = q(0.5);
         log::info("element steps courant h / c_L on the undeformed mesh: min {:.3e} s, 0.01 % "
@@ -1199,9 +1192,8 @@ Energies Solver::energies() const {
             const double me = elems_.mass[e] * elems_.energy[e];
             part += me;
             half_part += me - 0.5 * elems_.de_scheme[e];
-            mv += dt_scale_.empty() ? density(static_cast<std::size_t>(e)) * elems_.vbar[e]
-                                    : density(static_cast<std::size_t>(e)) * elems_.vbar[e] *
-                                          scale2(static_cast<std::size_t>(e));
+            mv += density(static_cast<std::size_t>(e)) * elems_.vbar[e] *
+                  (dt_scale_.empty() ? 1.0 : scale2(static_cast<std::size_t>(e)));
         }
         ie += part;
         ie_half += half_part;
