@@ -90,6 +90,8 @@ void write_checkpoint(const std::string& path, const time::Solver& solver,
     root.set_attr("dt_initial", c.dt_initial);
     root.set_attr("limiting_element", c.limiting.element);
     root.set_attr("limiting_dt", c.limiting.dt);
+    root.set_attr("limiting_contact", std::int64_t{c.limiting.contact ? 1 : 0});
+    root.set_attr("limiting_viscous", c.limiting.viscous);
     root.set_attr("plastic_work", c.plastic_work);
     root.set_attr("viscous_work", c.viscous_work);
     root.set_attr("wall_work", c.wall_work);
@@ -176,6 +178,10 @@ void restore_checkpoint(const std::string& path, time::Solver& solver) {
     c.dt_next = root.attr_double("dt_next");
     c.dt_initial = root.attr_double("dt_initial");
     c.limiting = {root.attr_int("limiting_element"), root.attr_double("limiting_dt")};
+    if (root.has_attr("limiting_viscous")) { // checkpoints before 2026-12-15 lack the two
+        c.limiting.contact = root.attr_int("limiting_contact") != 0;
+        c.limiting.viscous = root.attr_double("limiting_viscous");
+    }
     c.plastic_work = root.attr_double("plastic_work");
     c.viscous_work = root.attr_double("viscous_work");
     c.wall_work = root.attr_double("wall_work");

@@ -20,6 +20,18 @@
 namespace r3d::io {
 namespace {
 
+// What limits the step, for the progress lines: "element N", with the viscosity's share of its
+// step when it is over 1 %, "contact at element N" or "the particle contact law".
+std::string limiter(const time::Limiting& l) {
+    if (l.element == -2)
+        return "the particle contact law";
+    if (l.contact)
+        return fmt::format("contact at element {}", l.element);
+    if (l.viscous >= 0.01)
+        return fmt::format("element {}, viscosity {:.0f} %", l.element, 100.0 * l.viscous);
+    return fmt::format("element {}", l.element);
+}
+
 volatile std::sig_atomic_t g_signal = 0;
 
 extern "C" void on_signal(int sig) {
@@ -130,8 +142,8 @@ RunSummary run_scene(const RunOptions& opt) {
     log::info("resolved scene:\n{}", scene.resolved_yaml);
     if (restart)
         log::info("restart from {} at t {:.6e} s, cycle {}", opt.restart_path, S.time(), S.cycle());
-    log::info("output to {}/; {} OpenMP thread(s); dt {:.4e} s limited by element {}", sum.out_dir,
-              sum.threads, S.dt(), S.limiting().element);
+    log::info("output to {}/; {} OpenMP thread(s); dt {:.4e} s limited by {}", sum.out_dir,
+              sum.threads, S.dt(), limiter(S.limiting()));
 
     const Resume resume{ckpt_dir.string(), info.next_frame, S.cycle()};
     OutputWriter out(sum.out_dir, S, scene.resolved_yaml, restart ? &resume : nullptr);
@@ -217,10 +229,10 @@ RunSummary run_scene(const RunOptions& opt) {
                     eta = std::min(eta, wall * double(scene.max_cycles - S.cycle()) /
                                             double(S.cycle() - cycle_begin));
                 const double rate = double(S.cycle() - cycle_begin) * double(sum.tets) / wall;
-                log::info("t {:.4e} s ({:.1f}%) cycle {} dt {:.3e} s (element {}) ETA {:.0f} s, "
+                log::info("t {:.4e} s ({:.1f}%) cycle {} dt {:.3e} s ({}) ETA {:.0f} s, "
                           "{:.3g} tet-cycles/s",
                           S.time(), 100.0 * S.time() / scene.end_time, S.cycle(), S.dt(),
-                          S.limiting().element, eta, rate);
+                          limiter(S.limiting()), eta, rate);
             }
         }
     } catch (const time::BlowUp&) {

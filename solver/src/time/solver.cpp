@@ -303,6 +303,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
     }
     chunk_partial_.assign(4 * chunks_.size(), 0.0);
     chunk_argmin_.assign(chunks_.size(), -1);
+    chunk_argmin_viscous_.assign(chunks_.size(), 0.0);
     chunk_bad_.assign(chunks_.size(), -1);
     chunk_bad_kind_.assign(chunks_.size(), 0);
     chunk_failed_.assign(chunks_.size(), 0);
@@ -454,7 +455,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         const auto r = contact_pass(true);
         if (model_.courant * r.dt < dt_next_) {
             dt_next_ = model_.courant * r.dt;
-            limiting_ = {r.element, dt_next_};
+            limiting_ = {r.element, dt_next_, true, 0.0};
         }
     }
     // E0 = 1/2 M |v^{-1/2}|^2 + IE^0: the balance is taken at the half levels (energies()).
@@ -905,7 +906,7 @@ void Solver::element_pass() {
         // Temperature, corner forces (6) and each element's time-step denominator: per element
         // (vectorised when every element is alive); then failure, and per element in order the
         // partial sums, the first non-finite state and the time-step minimum.
-        double den[kChunk], q_avg[kChunk];
+        double den[kChunk], q_avg[kChunk], qspeed[kChunk];
         // The forces by component row first (a vector loop stores whole rows; corner_force's
         // rows of 12 per element are not a group it can store), then copied out per element.
         double(&fl)[12][kChunk] = cx_n1; // x^{n+1} is not read any more
@@ -937,6 +938,7 @@ void Solver::element_pass() {
             const double trD = D[0][i] + D[1][i] + D[2][i];
             const double Q = physics::viscosity_speed(visc, h[i], c, trD);
             den[i] = Q + std::sqrt(Q * Q + cL2); // dt_e = h / den
+            qspeed[i] = Q;
         };
         for_alive(n, all_alive, alive, finish);
         for (std::int32_t i = 0; i < n; ++i)
@@ -984,7 +986,7 @@ void Solver::element_pass() {
         // The time-step minimum over h / den compared as h den_min < h_min den (h, den > 0): one
         // division per chunk instead of one per element.
         double ie = 0.0, wpl = 0.0, wvi = 0.0, h_min = std::numeric_limits<double>::infinity(),
-               den_min = 1.0;
+               den_min = 1.0, q_min = 0.0;
         std::int64_t argmin = -1;
         for (std::int32_t i = 0; i < n; ++i) {
             const std::int64_t e = ch.begin + i;
@@ -1002,6 +1004,7 @@ void Solver::element_pass() {
             if (hs[i] * den_min < h_min * den[i]) {
                 h_min = hs[i];
                 den_min = den[i];
+                q_min = qspeed[i];
                 argmin = e;
             }
         }
@@ -1012,6 +1015,7 @@ void Solver::element_pass() {
         chunk_partial_[4 * ci + 2] = wvi;
         chunk_partial_[4 * ci + 3] = dtmin;
         chunk_argmin_[ci] = argmin;
+        chunk_argmin_viscous_[ci] = q_min / den_min;
         chunk_bad_[ci] = bad;
         chunk_bad_kind_[ci] = bad_kind;
         chunk_failed_[ci] = nfailed;
@@ -1034,8 +1038,8 @@ void Solver::set_timers(Timers* timers) {
 std::size_t Solver::scratch_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return bytes(csr_offset_) + bytes(csr_entry_) + bytes(chunks_) + bytes(node_partial_) +
-           bytes(chunk_partial_) + bytes(chunk_argmin_) + bytes(chunk_bad_) +
-           bytes(chunk_bad_kind_) + bytes(fext_) + bytes(node_pack_);
+           bytes(chunk_partial_) + bytes(chunk_argmin_) + bytes(chunk_argmin_viscous_) +
+           bytes(chunk_bad_) + bytes(chunk_bad_kind_) + bytes(fext_) + bytes(node_pack_);
 }
 
 void Solver::step() {
@@ -1096,6 +1100,7 @@ void Solver::step() {
     // Deterministic reductions in chunk order; the first bad element is the lowest index.
     double dtmin = std::numeric_limits<double>::infinity();
     std::int64_t argmin = -1;
+    double viscous = 0.0;
     double pending_mass = std::numeric_limits<double>::infinity(); // lightest new particle
     bool any_failed = false;
     for (std::size_t ci = 0; ci < chunks_.size(); ++ci) {
@@ -1114,6 +1119,7 @@ void Solver::step() {
         if (chunk_partial_[4 * ci + 3] < dtmin) {
             dtmin = chunk_partial_[4 * ci + 3];
             argmin = chunk_argmin_[ci];
+            viscous = chunk_argmin_viscous_[ci];
         }
     }
     dt_prev_ = dt_next_;
@@ -1133,12 +1139,13 @@ void Solver::step() {
             if (dtp < dt_stable) {
                 dt_stable = dtp;
                 argmin = -2; // limited by the particles
+                viscous = 0.0;
             }
         }
         if (!std::isfinite(dt_stable)) // no element left and no contact law: keep the step
             dt_stable = dt_prev_;
     }
-    limiting_ = {argmin, dt_stable};
+    limiting_ = {argmin, dt_stable, false, viscous};
     dt_next_ = std::min(dt_stable, model_.dt_growth * dt_prev_);
     if (any_failed)
         convert_failed(); // also updates the contact surface
@@ -1149,7 +1156,7 @@ void Solver::step() {
         // PenaltyContact::update_candidates, or rebuilt).
         const auto r = contact_pass(false);
         if (model_.courant * r.dt < dt_stable) {
-            limiting_ = {r.element, model_.courant * r.dt};
+            limiting_ = {r.element, model_.courant * r.dt, true, 0.0};
             dt_next_ = std::min(dt_next_, limiting_.dt);
         }
     }

@@ -51,6 +51,53 @@ TEST(Solver, FirstStepIsCourantTimesMinAltitudeOverLongitudinalSpeed) {
     EXPECT_GT(s.dt(), 0.5 * 0.5 * 1.25e-3 / cL);
 }
 
+// The progress line reports the viscosity's share of the limiting element's step denominator:
+// in a uniformly compressed block (v = -rate (x - x_c), tr D = -3 rate in every element) it is
+// Q / (Q + sqrt(Q^2 + c_L^2)) with Q = C_lin c + C_quad h |tr D| of that element (to 1e-6: c_L
+// from the density mass / vbar, and h at x^{n+1} as the element pass takes it), and the step is
+// courant h / (Q + sqrt(Q^2 + c_L^2)); with the viscosity off the share is 0.
+TEST(Solver, LimitingElementReportsTheViscositysShareOfItsStep) {
+    for (const double c_quad : {1.5, 0.0}) {
+        time::Model m;
+        m.materials.push_back(test::elastic_al());
+        m.add_body("cube", mesh::make_box({.size = {0.01, 0.01, 0.01}, .cells = {3, 3, 3}}), 0);
+        m.viscosity = {.linear = c_quad > 0.0 ? 0.06 : 0.0, .quadratic = c_quad};
+        const double rate = 2e4; // 1/s
+        const std::size_t nn = m.mesh.num_nodes();
+        m.vx0.resize(nn), m.vy0.resize(nn), m.vz0.resize(nn);
+        for (std::size_t a = 0; a < nn; ++a) {
+            m.vx0[a] = -rate * (m.mesh.x[a] - 0.005);
+            m.vy0[a] = -rate * (m.mesh.y[a] - 0.005);
+            m.vz0[a] = -rate * (m.mesh.z[a] - 0.005);
+        }
+        time::Solver s(m);
+        s.step();
+        const auto L = s.limiting();
+        ASSERT_GE(L.element, 0);
+        ASSERT_FALSE(L.contact);
+        const auto e = static_cast<std::size_t>(L.element);
+        double x[4], y[4], z[4];
+        for (int k = 0; k < 4; ++k) {
+            const auto a = static_cast<std::size_t>(m.mesh.tets[4 * e + k]);
+            x[k] = s.nodes().x[a], y[k] = s.nodes().y[a], z[k] = s.nodes().z[a];
+        }
+        double h = 1.0;
+        (void)physics::tet_geometry(x, y, z, &h);
+        const double c = s.elements().sound_speed[e];
+        const double cL2 = c * c + 4.0 / 3.0 * test::kG / s.density(e);
+        // tr D on the midpoint configuration x^{1/2} = X + (dt/2) v of the linear field.
+        const double trD = -3.0 * rate / (1.0 - 0.5 * rate * s.time());
+        const double Q = m.viscosity.linear * c - c_quad * h * trD;
+        const double den = Q + std::sqrt(Q * Q + cL2);
+        EXPECT_TRUE(r3d::testing::Close(L.viscous, Q / den, {.abs = 1e-15, .rel = 1e-6}));
+        EXPECT_TRUE(r3d::testing::Close(L.dt, m.courant * h / den, {.rel = 1e-6}));
+        if (c_quad > 0.0) // 0.06 c ~ 310 m/s and 1.5 h 3 rate ~ 200 m/s against c_L ~ 6400 m/s
+            EXPECT_GT(L.viscous, 0.05);
+        else
+            EXPECT_EQ(L.viscous, 0.0);
+    }
+}
+
 TEST(Solver, FreeRigidTranslationKeepsBodyStressFreeAndEnergyExact) {
     time::Model m;
     m.materials.push_back(test::elastic_al());

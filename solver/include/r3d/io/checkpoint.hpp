@@ -6,8 +6,9 @@
 //   /elements/      volume vbar energy pressure q sound_speed s_xx s_yy s_zz s_xy s_yz s_zx eps_p
 //                   temperature [ntet], corner_force [12 ntet]
 //   attributes of / format ("reactor3d-checkpoint-2"), t, cycle, dt_prev, dt_next, dt_initial,
-//                   limiting_element, limiting_dt, plastic_work, viscous_work, wall_work, E0,
-//                   next_frame (frames already written), nodes, tets
+//                   limiting_element, limiting_dt, limiting_contact, limiting_viscous,
+//                   plastic_work, viscous_work, wall_work, E0, next_frame (frames already
+//                   written), nodes, tets
 // Node masses, symmetry constraints and materials are not stored: the solver rebuilds them from
 // the scene, deterministically, before restore_checkpoint overwrites the evolving state. The file
 // is written through r3d::h5's atomic create/commit, so a crash while writing keeps the previous

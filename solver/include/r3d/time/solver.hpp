@@ -126,10 +126,15 @@ struct Energies {
     double mass_error_rel = 0.0; ///< |sum rho V - sum M| / sum M
 };
 
-/// The element that limits the time step.
+/// What limits the time step: an element's own step (element >= 0), a contact pair's (contact,
+/// element = the element of the pair's face) or the particle contact law (element = -2).
 struct Limiting {
     std::int64_t element = -1;
-    double dt = 0.0; ///< courant * dt_e, s
+    double dt = 0.0;      ///< courant * dt_e, s
+    bool contact = false; ///< a contact pair's step, not the element's own
+    /// The viscosity's share Q / (Q + sqrt(Q^2 + c_L^2)) of the element's step denominator (0: no
+    /// viscosity; 0.5: the step is half what it would be without).
+    double viscous = 0.0;
 };
 
 /// The scalar state of the cycle besides the node and element arrays: with those, everything a
@@ -279,7 +284,8 @@ private:
     double contact_seconds_ = 0.0;      ///< time of the last contact pass, s
     std::vector<double> chunk_partial_; ///< [4 * chunk]: IE, plastic, viscous, dt_min
     std::vector<std::int64_t> chunk_argmin_;
-    std::vector<std::int64_t> chunk_bad_; ///< first bad element of a chunk, -1 if none
+    std::vector<double> chunk_argmin_viscous_; ///< Limiting::viscous of the chunk's argmin
+    std::vector<std::int64_t> chunk_bad_;      ///< first bad element of a chunk, -1 if none
     std::vector<std::int8_t> chunk_bad_kind_;
 
     double t_ = 0.0;
