@@ -500,6 +500,9 @@ bool PenaltyContact::update_candidates(const NodeView& n) {
 PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std::span<double> f,
                                                bool force_rebuild, bool advance) {
     const auto& S = surf_;
+    // Soft pairs: the stiffness whose pair step 2 sqrt(m*/(2k)) is soft_step_.
+    const double soft_c = soft_step_ > 0.0 ? 2.0 / (soft_step_ * soft_step_) : 0.0;
+    const auto soft_k = [soft_c](double mred) { return soft_c * mred; };
     const auto ns = S.nodes.size();
     if (pending_ && !force_rebuild && have_lists_)
         have_lists_ = update_candidates(n);
@@ -599,7 +602,9 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                                               (ws * ws);
                     // Two passes: the node and the face point both push, so the pair is a spring 2k
                     // between the reduced mass m*: critical step 2 / sqrt(2k / m*).
-                    const double dtc = 2.0 * std::sqrt(0.5 / (im * face_k_[fc]));
+                    const double k =
+                        soft_step_ > 0.0 ? std::min(face_k_[fc], soft_k(1.0 / im)) : face_k_[fc];
+                    const double dtc = 2.0 * std::sqrt(0.5 / (im * k));
                     if (dtc < res.dt) {
                         res.dt = dtc;
                         res.element = S.face_elem[fc];
@@ -669,12 +674,13 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
             for (double& w : best_w)
                 w /= wsum;
             const auto* fn = &S.face_nodes[3 * best_f];
-            const double k = face_k_[best_f];
-            const double fnorm = -k * pen; // > 0
             double inv_m = 1.0 / n.mass[s];
             for (int j = 0; j < 3; ++j)
                 inv_m += best_w[j] * best_w[j] / n.mass[fn[j]];
             const double mred = 1.0 / inv_m;
+            const double k =
+                soft_step_ > 0.0 ? std::min(face_k_[best_f], soft_k(mred)) : face_k_[best_f];
+            const double fnorm = -k * pen; // > 0
             ContactPair cp{};
             cp.node = s;
             cp.face = best_f;

@@ -453,7 +453,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         particle_surface_ = {}; // the particles meet the contact's surface (the same faces)
         fext_.assign(3 * nn, 0.0);
         const auto r = contact_pass(true);
-        if (model_.courant * r.dt < dt_next_) {
+        if (!model_.contact.soft && model_.courant * r.dt < dt_next_) {
             dt_next_ = model_.courant * r.dt;
             limiting_ = {r.element, dt_next_, true, 0.0};
         }
@@ -472,6 +472,9 @@ contact::PenaltyContact::Result Solver::contact_pass(bool rebuild, bool advance)
     const auto& N = nodes_;
     const contact::NodeView view{N.x.data(),  N.y.data(),  N.z.data(),   N.vx.data(),
                                  N.vy.data(), N.vz.data(), N.mass.data()};
+    // Soft contact: no pair's stiffness may need a step below the one the elements chose
+    // (dt_next_, set before every contact pass and restored by set_clock before its own).
+    contact_->set_soft_step(model_.contact.soft ? dt_next_ / model_.courant : 0.0);
     const auto r = contact_->compute(view, dt_cap, fext_, rebuild, advance);
     contact_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
@@ -1155,7 +1158,7 @@ void Solver::step() {
         // the candidate lists follow the new surface (carried over where it did not change, see
         // PenaltyContact::update_candidates, or rebuilt).
         const auto r = contact_pass(false);
-        if (model_.courant * r.dt < dt_stable) {
+        if (!model_.contact.soft && model_.courant * r.dt < dt_stable) {
             limiting_ = {r.element, model_.courant * r.dt, true, 0.0};
             dt_next_ = std::min(dt_next_, limiting_.dt);
         }

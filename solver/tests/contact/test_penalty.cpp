@@ -70,8 +70,8 @@ struct BarsResult {
     std::vector<double> x, v;         ///< final state per body: left nodes then right nodes
 };
 
-BarsResult run_bars(bool left_first, double t_end) {
-    time::Solver s(bars(left_first));
+BarsResult run_bars(bool left_first, double t_end, const time::Model* model = nullptr) {
+    time::Solver s(model ? *model : bars(left_first));
     const auto& B = s.model().bodies;
     const auto& L = B[left_first ? 0 : 1];
     const auto& R = B[left_first ? 1 : 0];
@@ -446,6 +446,46 @@ TEST(PenaltyContact, StiffPenaltyLimitsTheTimeStepAndStaysStable) {
                 s.dt(), dt_elements, worst);
     EXPECT_TRUE(limited);
     EXPECT_LT(worst, 5e-3);
+}
+
+// The same stiff penalty with soft: true: each pair's stiffness is capped at 2 m* / T^2 for the
+// elements' step T, so the step stays the elements' (no contact limits it), and the bars still
+// exchange velocities in 2L/c0 without overlapping by more than 1 % of h. Measured: least dt
+// 2.632e-8 against the elements' 2.635e-8 s (9.8e-10 unsoftened); v -+9.905 m/s, contact time
+// +1.9 %, energy 5.6e-15, overlap 3.7e-3 h.
+TEST(PenaltyContact, SoftStiffPenaltyKeepsTheElementsStepAndStillExchangesVelocities) {
+    auto m = bars(true);
+    m.contact.penalty = 50.0;
+    m.contact.soft = true;
+    auto no_contact = m;
+    no_contact.contact.enabled = false;
+    const double dt_elements = time::Solver(no_contact).dt();
+    {
+        time::Solver s(m);
+        EXPECT_EQ(s.dt(), dt_elements);
+        double dt_least = s.dt();
+        while (s.time() < kGap / (2.0 * kV) + 1.2 * 2.0 * kL / c0()) {
+            s.step();
+            dt_least = std::min(dt_least, s.dt());
+            ASSERT_FALSE(s.limiting().contact);
+        }
+        std::printf("[ measured ] soft stiff penalty: least dt %.4e s, elements' %.4e s\n",
+                    dt_least, dt_elements);
+        EXPECT_GT(dt_least, 0.99 * dt_elements); // elastic bars: the elements' step barely moves
+    }
+    const double tc = 2.0 * kL / c0();
+    const auto a = run_bars(true, kGap / (2.0 * kV) + 1.6 * tc, &m);
+    const double contact_time = a.t_last - a.t_first;
+    std::printf("[ measured ] soft stiff penalty bars: v_left %.5f, v_right %.5f m/s; contact "
+                "time %+.2f %% of 2L/c0; worst energy error %.2e; deepest overlap %.2e of h\n",
+                a.v_left, a.v_right, 100.0 * (contact_time / tc - 1.0), a.worst_energy,
+                -a.min_gap / (kL / 40));
+    EXPECT_NEAR(a.v_left, -kV, 0.01 * kV);
+    EXPECT_NEAR(a.v_right, kV, 0.01 * kV);
+    EXPECT_NEAR(contact_time, tc, 0.05 * tc);
+    EXPECT_LT(a.worst_energy, 5e-3);
+    EXPECT_LT(a.worst_momentum, 1e-12);
+    EXPECT_GT(a.min_gap, -0.01 * kL / 40);
 }
 
 // A contact must not start compressed: a node that the rebuilt surface of a conversion finds

@@ -183,6 +183,20 @@ TEST(Run, RestartedContactRunIsBitwiseIdentical) {
                              "contact", 10); // 18 contact pairs active at cycle 10
 }
 
+// Soft contact with a stiff penalty (the cap 2 m*/T^2 active: 40 cycles to the end, 409 without
+// soft): T is the restored clock's step, so the restored contact forces, and every frame and
+// energy line after them, are the same bits.
+TEST(Run, RestartedSoftContactRunIsBitwiseIdentical) {
+    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/contact_blocks.yaml"));
+    const std::string key = "contact: {enabled: true, friction: 0.1, penalty: 0.1}";
+    const auto p = text.find(key);
+    ASSERT_NE(p, std::string::npos);
+    text.replace(p, key.size(), "contact: {enabled: true, friction: 0.1, penalty: 50, soft: true}");
+    const auto path = (r3d::test::temp_dir() / "r3d_contact_soft.yaml").string();
+    std::ofstream(path) << text;
+    expect_restart_identical(path, "contact_soft", 10);
+}
+
 // A checkpoint written before the penalty contact kept each rest gap's face (no
 // nodes/contact_rest_face, nodes/contact_rest_depth) still restarts (with a warning): each node in
 // contact keeps its rest gap on the first face found, as the rule before did. Here no node changes

@@ -141,6 +141,21 @@ TEST(Scene, MassScalingIsParsedAndItsBadValuesAreNamed) {
     EXPECT_NE(msg.find("mass_scaling.dt: unknown field 'dt'"), std::string::npos) << msg;
 }
 
+TEST(Scene, SoftContactIsParsedAndABadValueIsNamed) {
+    const auto sc = parse_scene(
+        replace(kScene, "courant: 0.5", "courant: 0.5\ncontact: {self: true, soft: true}"),
+        "s.yaml", ".");
+    EXPECT_TRUE(sc.model.contact.enabled);
+    EXPECT_TRUE(sc.model.contact.soft);
+    EXPECT_FALSE(parse_scene(replace(kScene, "courant: 0.5", "courant: 0.5\ncontact: {self: true}"),
+                             "s.yaml", ".")
+                     .model.contact.soft); // the default
+    const auto msg =
+        error_of(replace(kScene, "courant: 0.5", "courant: 0.5\ncontact: {soft: sometimes}"));
+    EXPECT_NE(msg.find("contact.soft"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("sometimes"), std::string::npos) << msg;
+}
+
 TEST(Scene, InvertedElementInMeshFileIsNamedWithBodyAndElement) {
     const auto dir = r3d::test::temp_dir() / "r3d_test_scene";
     std::filesystem::create_directories(dir);

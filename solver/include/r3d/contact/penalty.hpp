@@ -30,7 +30,9 @@
 // ~1e-3 h at 0.1 and the pressures here) and of a stable step 2 sqrt(m*/(2 k_f)) (2k: both
 // passes push), which enters the solver's time-step selection (courant times it) and the
 // limiting-element report. It is taken over the near pairs (|d| < depth h_f, not only the
-// penetrating ones), so the step has dropped before a node arrives.
+// penetrating ones), so the step has dropped before a node arrives. With ContactParams::soft the
+// stiffness is capped per pair at 2 m*/T^2 (T the elements' step over courant): that step is then
+// never the limit, at the cost of a deeper penetration of the capped (light-node) pairs.
 //
 // Search (O(N) per rebuild, O(candidates) per cycle): face bounding boxes inflated by the depth
 // limit plus a margin m are put in a uniform spatial hash (cell = largest inflated box), each
@@ -63,6 +65,10 @@ struct ContactParams {
     double friction = 0.0; ///< Coulomb coefficient mu >= 0
     double penalty = 0.1;  ///< stiffness factor f in k = f (K + 4G/3) A^2 / V, > 0
     double depth = 0.5;    ///< deepest penetration detected, fraction of the face element altitude
+    /// Each pair's stiffness capped at 2 m* / T^2 (m* the pair's reduced mass, T the step the
+    /// solver has chosen from the elements, over courant; PenaltyContact::set_soft_step), so a
+    /// contact never lowers the step: LS-DYNA's "soft constraint" idea the other way round.
+    bool soft = false;
 };
 
 /// Node positions, velocities (v^{n-1/2}) and masses, indexed by node.
@@ -104,6 +110,9 @@ public:
     /// nodes' rest gaps (below; once per cycle; false when re-evaluating a restored state).
     Result compute(const NodeView& n, double dt, std::span<double> f, bool force_rebuild = false,
                    bool advance = true);
+    /// Soft pairs (ContactParams::soft): the next compute() caps each pair's stiffness at
+    /// k = 2 m* / T^2, so that its stable step 2 sqrt(m*/(2k)) is at least T; 0: no cap.
+    void set_soft_step(double T) { soft_step_ = T; }
 
     /// Rest gap of each node (index = node, m): +inf while the node is inside no face; at the
     /// first evaluation that finds it inside one (contact onset), its depth d0 <= 0 then; the node
@@ -176,6 +185,7 @@ private:
     std::vector<std::int32_t> cand_offset_, cand_;
     std::vector<double> xref_; ///< 3 per surface node
     double margin_ = 0.0;
+    double soft_step_ = 0.0; ///< set_soft_step: the step a pair's stiffness is capped for, s
     bool have_lists_ = false;
     std::vector<double> gap0_;           ///< rest gap per node (see rest_gap())
     std::vector<std::int64_t> gap_face_; ///< face of the rest gap per node (see rest_face())
