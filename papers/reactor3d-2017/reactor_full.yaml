@@ -2,12 +2,16 @@
 # run to 685 us as in the paper (REACTOR3D 2017, section 5). The paper's resolution: about 1.5e6 cells,
 # UO2 fuel rods in steel cladding (region 3).
 end_time: 6.85e-4
-courant: 0.6
+# The cost configuration (README.md "The full run at Courant 0.9"): Courant 0.9 (the demo and
+# medium scenes keep 0.6; the stability case is stable to 1.7 with this step rule), soft contact
+# (below) and selective mass scaling. For the runs of the resolution study set courant: 0.6,
+# delete the mass_scaling line (or set time_step: 1.5e-7 at 0.6, the same elements) and soft.
+courant: 0.9
 # Selective mass scaling (solver/README.md "Mass scaling"): the few per cent of the elements whose
-# stable step is below 1.5e-7 s (the 2 mm reflector web outside the drum bores, the edges of the
-# B4C sectors and of the covers) get the inertia for that step; README.md "Full resolution with
-# mass scaling" has what it adds and changes. Delete the line for the unscaled run.
-mass_scaling: {time_step: 1.5e-7, max_added_mass: 0.005}
+# stable step courant h / c_L is below 2.25e-7 s (1.5e-7 s at Courant 0.6: the 2 mm reflector web
+# outside the drum bores, the edges of the B4C sectors and of the covers) get the inertia for that
+# step; README.md "Full resolution with mass scaling" has what it adds and changes.
+mass_scaling: {time_step: 2.25e-7, max_added_mass: 0.005}
 output:
   interval: 2.5e-5          # 28 frames; frames at t = 0 and at the end always
   energy_every: 20
@@ -48,4 +52,4 @@ bodies:
 walls:
   - {point: [0, 0, -1.0e-4], normal: [0, 0, 1]}   # the hard surface, 0.1 mm below the object
 particles: {stiffness: 2.0e8, restitution: 0.5, friction: 0.3}   # k ~ E r / 10; the soft law (default) caps light pairs at m* (0.2/dt)^2, so the DEM law does not bound the step
-contact: {self: true}       # pieces of the mesh that break apart keep colliding
+contact: {self: true, soft: true}   # pieces that break apart keep colliding; soft: no pair lowers the step
