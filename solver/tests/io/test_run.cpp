@@ -123,6 +123,22 @@ FullAndStopped run_full_and_stopped(const std::string& scene, const std::string&
     return r;
 }
 
+// A copy of a source scene with the first `key` replaced by `with`, written to the test directory
+// as `name`; its path ("" and a test failure when the key is not in the scene).
+std::string scene_variant(const std::string& scene, const std::string& key, const std::string& with,
+                          const std::string& name) {
+    std::string text = slurp(r3d::testing::source_path(scene));
+    const auto p = text.find(key);
+    if (p == std::string::npos) {
+        ADD_FAILURE() << "'" << key << "' not in " << scene;
+        return "";
+    }
+    text.replace(p, key.size(), with);
+    const auto path = (r3d::test::temp_dir() / name).string();
+    std::ofstream(path) << text;
+    return path;
+}
+
 void expect_restart_identical(const std::string& scene, const std::string& tag, int stop = 17,
                               bool particles = false) {
     const auto [sum_full, full, part] = run_full_and_stopped(scene, tag, stop);
@@ -187,13 +203,12 @@ TEST(Run, RestartedContactRunIsBitwiseIdentical) {
 // soft): T is the restored clock's step, so the restored contact forces, and every frame and
 // energy line after them, are the same bits.
 TEST(Run, RestartedSoftContactRunIsBitwiseIdentical) {
-    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/contact_blocks.yaml"));
-    const std::string key = "contact: {enabled: true, friction: 0.1, penalty: 0.1}";
-    const auto p = text.find(key);
-    ASSERT_NE(p, std::string::npos);
-    text.replace(p, key.size(), "contact: {enabled: true, friction: 0.1, penalty: 50, soft: true}");
-    const auto path = (r3d::test::temp_dir() / "r3d_contact_soft.yaml").string();
-    std::ofstream(path) << text;
+    const auto path =
+        scene_variant("solver/tests/scenes/contact_blocks.yaml",
+                      "contact: {enabled: true, friction: 0.1, penalty: 0.1}",
+                      "contact: {enabled: true, friction: 0.1, penalty: 50, soft: true}",
+                      "r3d_contact_soft.yaml");
+    ASSERT_FALSE(path.empty());
     expect_restart_identical(path, "contact_soft", 10);
 }
 
@@ -230,13 +245,10 @@ TEST(Run, CheckpointWithoutTheRestFacesResumesTheContacts) {
 
 // The same with the nodal-pressure tetrahedron (its averaged volumes are part of the checkpoint).
 TEST(Run, RestartedNodalPressureRunIsBitwiseIdentical) {
-    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/impact_small.yaml"));
-    const std::string key = "    velocity: [0, 0, -300]";
-    const auto p = text.find(key);
-    ASSERT_NE(p, std::string::npos);
-    text.insert(p, "    formulation: nodal_pressure\n");
-    const auto path = (r3d::test::temp_dir() / "r3d_impact_np.yaml").string();
-    std::ofstream(path) << text;
+    const auto path = scene_variant(
+        "solver/tests/scenes/impact_small.yaml", "    velocity: [0, 0, -300]",
+        "    formulation: nodal_pressure\n    velocity: [0, 0, -300]", "r3d_impact_np.yaml");
+    ASSERT_FALSE(path.empty());
     expect_restart_identical(path, "nodal_pressure");
 }
 
@@ -250,13 +262,11 @@ TEST(Run, RestartedRunWithParticlesIsBitwiseIdentical) {
 // With selective mass scaling (every element's inertia x 1.31 here): the scaled node masses are
 // re-derived from the scene on restart, and the run continues bit for bit.
 TEST(Run, RestartedMassScaledRunWithParticlesIsBitwiseIdentical) {
-    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/fragment_small.yaml"));
-    const std::string key = "courant: 0.6\n";
-    const auto p = text.find(key);
-    ASSERT_NE(p, std::string::npos);
-    text.insert(p + key.size(), "mass_scaling: {time_step: 1.2e-7, max_added_mass: 0.5}\n");
-    const auto path = (r3d::test::temp_dir() / "r3d_fragment_ms.yaml").string();
-    std::ofstream(path) << text;
+    const auto path =
+        scene_variant("solver/tests/scenes/fragment_small.yaml", "courant: 0.6\n",
+                      "courant: 0.6\nmass_scaling: {time_step: 1.2e-7, max_added_mass: 0.5}\n",
+                      "r3d_fragment_ms.yaml");
+    ASSERT_FALSE(path.empty());
     expect_restart_identical(path, "mass_scaling", 17, true);
 }
 
@@ -313,25 +323,18 @@ TEST(Run, FragmentingPlateConvertsAndClosesTheBalance) {
 // Failure with the nodal-pressure tetrahedron (conversion rebases the neighbours' averaged
 // volumes and nodal pressures): still bitwise after a restart.
 TEST(Run, RestartedNodalPressureRunWithParticlesIsBitwiseIdentical) {
-    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/fragment_small.yaml"));
-    const std::string key = "    velocity: [0, 0, -300]";
-    const auto p = text.find(key);
-    ASSERT_NE(p, std::string::npos);
-    text.insert(p, "    formulation: nodal_pressure\n");
-    const auto path = (r3d::test::temp_dir() / "r3d_fragment_np.yaml").string();
-    std::ofstream(path) << text;
+    const auto path = scene_variant(
+        "solver/tests/scenes/fragment_small.yaml", "    velocity: [0, 0, -300]",
+        "    formulation: nodal_pressure\n    velocity: [0, 0, -300]", "r3d_fragment_np.yaml");
+    ASSERT_FALSE(path.empty());
     expect_restart_identical(path, "particles_nodal_pressure", 17, true);
 }
 
 // The experimental particle - exterior face contact (particles: {faces: true}) restarts bit for
 // bit too (the surface is rebuilt from the alive mask).
 TEST(Run, RestartedRunWithParticleFaceContactIsBitwiseIdentical) {
-    std::string text = slurp(r3d::testing::source_path("solver/tests/scenes/fragment_small.yaml"));
-    const std::string key = "friction: 0.3}";
-    const auto p = text.find(key);
-    ASSERT_NE(p, std::string::npos);
-    text.replace(p, key.size(), "friction: 0.3, faces: true}");
-    const auto path = (r3d::test::temp_dir() / "r3d_fragment_faces.yaml").string();
-    std::ofstream(path) << text;
+    const auto path = scene_variant("solver/tests/scenes/fragment_small.yaml", "friction: 0.3}",
+                                    "friction: 0.3, faces: true}", "r3d_fragment_faces.yaml");
+    ASSERT_FALSE(path.empty());
     expect_restart_identical(path, "particles_faces", 17, true);
 }
