@@ -500,9 +500,8 @@ bool PenaltyContact::update_candidates(const NodeView& n) {
 PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std::span<double> f,
                                                bool force_rebuild, bool advance) {
     const auto& S = surf_;
-    // Soft pairs: the stiffness whose pair step 2 sqrt(m*/(2k)) is soft_step_.
+    // Soft pairs: k <= soft_c m*, the stiffness whose pair step 2 sqrt(m*/(2k)) is soft_step_.
     const double soft_c = soft_step_ > 0.0 ? 2.0 / (soft_step_ * soft_step_) : 0.0;
-    const auto soft_k = [soft_c](double mred) { return soft_c * mred; };
     const auto ns = S.nodes.size();
     if (pending_ && !force_rebuild && have_lists_)
         have_lists_ = update_candidates(n);
@@ -592,8 +591,8 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                     continue;
                 // A near pair (|d| < depth h_f): its stable step counts already, so the step has
                 // dropped before the node arrives (a stiff spring met with the elements' larger
-                // step would throw the node back).
-                {
+                // step would throw the node back). Soft pairs never need a step below soft_step_.
+                if (soft_step_ <= 0.0) {
                     const double w0 = std::max(wu, 0.0), w1 = std::max(wv, 0.0),
                                  w2 = std::max(ww, 0.0), ws = w0 + w1 + w2;
                     const double im =
@@ -602,9 +601,7 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                                               (ws * ws);
                     // Two passes: the node and the face point both push, so the pair is a spring 2k
                     // between the reduced mass m*: critical step 2 / sqrt(2k / m*).
-                    const double k =
-                        soft_step_ > 0.0 ? std::min(face_k_[fc], soft_k(1.0 / im)) : face_k_[fc];
-                    const double dtc = 2.0 * std::sqrt(0.5 / (im * k));
+                    const double dtc = 2.0 * std::sqrt(0.5 / (im * face_k_[fc]));
                     if (dtc < res.dt) {
                         res.dt = dtc;
                         res.element = S.face_elem[fc];
@@ -679,7 +676,7 @@ PenaltyContact::Result PenaltyContact::compute(const NodeView& n, double dt, std
                 inv_m += best_w[j] * best_w[j] / n.mass[fn[j]];
             const double mred = 1.0 / inv_m;
             const double k =
-                soft_step_ > 0.0 ? std::min(face_k_[best_f], soft_k(mred)) : face_k_[best_f];
+                soft_step_ > 0.0 ? std::min(face_k_[best_f], soft_c * mred) : face_k_[best_f];
             const double fnorm = -k * pen; // > 0
             ContactPair cp{};
             cp.node = s;

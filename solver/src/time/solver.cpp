@@ -453,7 +453,7 @@ Solver::Solver(Model model) : model_(std::move(model)) {
         particle_surface_ = {}; // the particles meet the contact's surface (the same faces)
         fext_.assign(3 * nn, 0.0);
         const auto r = contact_pass(true);
-        if (!model_.contact.soft && model_.courant * r.dt < dt_next_) {
+        if (model_.courant * r.dt < dt_next_) { // never with soft contact (r.dt = inf)
             dt_next_ = model_.courant * r.dt;
             limiting_ = {r.element, dt_next_, true, 0.0};
         }
@@ -1158,7 +1158,7 @@ void Solver::step() {
         // the candidate lists follow the new surface (carried over where it did not change, see
         // PenaltyContact::update_candidates, or rebuilt).
         const auto r = contact_pass(false);
-        if (!model_.contact.soft && model_.courant * r.dt < dt_stable) {
+        if (model_.courant * r.dt < dt_stable) { // never with soft contact (r.dt = inf)
             limiting_ = {r.element, model_.courant * r.dt, true, 0.0};
             dt_next_ = std::min(dt_next_, limiting_.dt);
         }

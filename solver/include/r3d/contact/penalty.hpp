@@ -101,7 +101,7 @@ public:
                         std::span<const std::int32_t> dead);
 
     struct Result {
-        double dt = 0.0; ///< stable step of the near pairs, 2 sqrt(m*/(2k)), s (inf: none)
+        double dt = 0.0; ///< stable step of the near pairs, 2 sqrt(m*/(2k)), s (inf: none; soft)
         std::int64_t element = -1; ///< element of the face of the limiting contact
     };
     /// Contact forces at the current positions into f (3 per node, [3 a + k]; only surface
