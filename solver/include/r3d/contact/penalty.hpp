@@ -67,7 +67,7 @@ struct ContactParams {
     double depth = 0.5;    ///< deepest penetration detected, fraction of the face element altitude
     /// Each pair's stiffness capped at 2 m* / T^2 (m* the pair's reduced mass, T the step the
     /// solver has chosen from the elements, over courant; PenaltyContact::set_soft_step), so a
-    /// contact never lowers the step: LS-DYNA's "soft constraint" idea the other way round.
+    /// contact never lowers the step (the particles' soft law, DemParams::soft, does the same).
     bool soft = false;
 };
 
