@@ -390,6 +390,14 @@ int main(int argc, char** argv) {
                 const fs::path dir =
                     fs::temp_directory_path() / fmt::format("eos-lab-plot-{}", ::getpid());
                 fs::create_directories(dir);
+                // Removed on every way out, a failed plot or a throwing EOS included.
+                struct RemoveOnExit {
+                    fs::path path;
+                    ~RemoveOnExit() {
+                        std::error_code ec;
+                        fs::remove_all(path, ec);
+                    }
+                } const cleanup{dir};
                 const auto few = make_eos(m, oh, "few_parameter");
                 const auto fc = hugoniot_columns(*few, eoslab::ambient_state(*few), up_max, hug_n);
                 std::ofstream(dir / "few.csv") << [&] {
@@ -410,7 +418,6 @@ int main(int argc, char** argv) {
                 if (png.has_parent_path())
                     fs::create_directories(png.parent_path());
                 run_plot(m.name, plot_png, (dir / "few.csv").string(), mg_csv);
-                fs::remove_all(dir);
             }
             return 0;
         }
