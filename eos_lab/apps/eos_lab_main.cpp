@@ -35,6 +35,9 @@
 #include <iostream>
 #include <memory>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace {
 
 struct Common {
@@ -96,9 +99,13 @@ int run_plot(const std::string& material, const std::string& png, const std::str
         fmt::format("/usr/bin/python3 '{}' --material '{}' --few '{}' {} -o '{}'", script, material,
                     csv_few, csv_mg.empty() ? "" : fmt::format("--mg '{}'", csv_mg), png);
     r3d::log::debug("plot: {}", cmd);
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0)
-        throw std::runtime_error(fmt::format("plotting failed (exit {}): {}", rc, cmd));
+    const int status = std::system(cmd.c_str());
+    if (status != 0) {
+        const std::string how = WIFEXITED(status)     ? fmt::format("exit {}", WEXITSTATUS(status))
+                                : WIFSIGNALED(status) ? fmt::format("signal {}", WTERMSIG(status))
+                                                      : fmt::format("status {}", status);
+        throw std::runtime_error(fmt::format("plotting failed ({}): {}", how, cmd));
+    }
     r3d::log::info("wrote {}", png);
     return 0;
 }

@@ -47,7 +47,7 @@ set_tests_properties(eos_lab_hugoniot_plot PROPERTIES LABELS regression)
 # A failing plot (matplotlib refuses the format) exits non-zero with the message and leaves no
 # temporary directory behind (TMPDIR is a fresh directory that must end empty).
 add_test(NAME eos_lab_hugoniot_plot_failure_cleans_up
-         COMMAND sh -c "d=$(mktemp -d) && TMPDIR=$d '${EXPECT_FAIL}' 'plotting failed' '${EOSLAB}' hugoniot Al6061 --points 10 --plot plot_test.notaformat; rc=$?; left=$(ls -A $d); rm -rf $d; echo \"rc=$rc left=[$left]\"; test $rc -eq 0 && test -z \"$left\"")
+         COMMAND sh -c "d=$(mktemp -d) && TMPDIR=$d '${EXPECT_FAIL}' 'plotting failed \\(exit 1\\)' '${EOSLAB}' hugoniot Al6061 --points 10 --plot plot_test.notaformat; rc=$?; left=$(ls -A $d); rm -rf $d; echo \"rc=$rc left=[$left]\"; test $rc -eq 0 && test -z \"$left\"")
 set_tests_properties(eos_lab_hugoniot_plot_failure_cleans_up PROPERTIES LABELS regression)
 
 # fit end to end: writes an updated material file that loads and carries the fitted t.
