@@ -68,3 +68,12 @@ add_test(NAME plot_taylor_unknown_speed
                  --velocity 150 -o ${CMAKE_CURRENT_BINARY_DIR}/x.png)
 set_tests_properties(plot_taylor_unknown_speed PROPERTIES LABELS verification
     FIXTURES_REQUIRED taylor_cu_quick_run)
+# The same measures as the matrix's: the quick 146 m/s bar's profile norms as in the report
+# (report/REPORT.md, run 146ms_6k: profile_rms 0.086, profile_max 0.217).
+add_test(NAME plot_taylor_profile
+         COMMAND ${R3D_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/plot_taylor.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/quick/taylor_cu/runs/taylor_cu/146ms_6k/out/results.h5
+                 --velocity 146 -o ${CMAKE_CURRENT_BINARY_DIR}/plot_taylor_146.png)
+set_tests_properties(plot_taylor_profile PROPERTIES LABELS verification
+    FIXTURES_REQUIRED taylor_cu_quick_run
+    PASS_REGULAR_EXPRESSION "profile against the digitized one: RMS 0\\.086 R0, max 0\\.217 R0")
