@@ -43,6 +43,10 @@ add_test(NAME verification_runner_missing_binaries
 add_test(NAME verification_rod_rebound_rigid_reference
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cases/rod_rebound/test_rigid_rebound.py)
 set_tests_properties(verification_rod_rebound_rigid_reference PROPERTIES LABELS unit)
+# The report's cost table: runs counted once, per-case sums, the dearest run.
+add_test(NAME verification_report_cost_table
+         COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cost_table.py)
+set_tests_properties(verification_report_cost_table PROPERTIES LABELS unit)
 # taylor_cu's profile comparison against identities (on the profile, moved out, cut short).
 add_test(NAME verification_taylor_cu_profile_errors
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cases/taylor_cu/test_profile_errors.py)

@@ -241,6 +241,7 @@ def write_report(path, tier, threads, records, orders, total_s, source="not reco
              f"Source: {source}.",
              "Error = value − reference; rel. error = error / |reference|. A blank tolerance means "
              "the run is reported, not asserted.", ""]
+    lines += cost_table(records)
     for case in dict.fromkeys(r["case"] for r in records):
         rs = [r for r in records if r["case"] == case]
         notes = {}
@@ -312,6 +313,20 @@ def within(r, tol, kind):
     if kind == "abs" or ref == 0:
         return abs(r["error"]) <= tol
     return abs(r["rel_error"]) <= tol
+
+
+def cost_table(records):
+    """Per case: the number of runs, their CPU seconds in all, and the dearest run; then the
+    matrix's total. A run's CPU time is on each of its records, so runs are counted once."""
+    runs = dict(((r["case"], r["run"]), r["cpu_s"]) for r in records)
+    lines = ["## Cost", "", "| case | runs | CPU s | dearest run | its CPU s |", "|---|---|---|---|---|"]
+    for case in dict.fromkeys(c for c, _ in runs):
+        mine = {run: cpu for (c, run), cpu in runs.items() if c == case}
+        dear = max(mine, key=mine.get)
+        lines.append(f"| {case} | {len(mine)} | {sum(mine.values()):.1f} | {dear} | "
+                     f"{mine[dear]:.1f} |")
+    lines.append(f"| all | {len(runs)} | {sum(runs.values()):.1f} | | |")
+    return lines + [""]
 
 
 def cheapest_table(records):
