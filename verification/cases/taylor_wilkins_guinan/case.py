@@ -15,7 +15,7 @@ SPEEDS = (89.0, 123.0, 153.0, 183.0, 204.0, 210.0)  # m/s, every test of the ser
 
 RUNS = {
     "quick": [{"velocity": v, "tets": 3000} for v in SPEEDS],
-    "full": [{"velocity": v, "tets": n} for v in SPEEDS for n in (3000, 6000, 20000)],
+    "full": [{"velocity": v, "tets": n} for v in SPEEDS for n in (3000, 6000, 20000, 60000)],
 }
 
 
