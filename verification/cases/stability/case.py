@@ -30,6 +30,7 @@ LENGTH = 0.010  # m, flyer and target of the shock column
 FRACTION = 0.6  # the target shock has crossed this fraction of the target
 VISC_ON = "{linear: 0.06, quadratic: 1.5}"
 VISC_OFF = "{linear: 0, quadratic: 0}"
+COURANT_TETS = 4000  # target of the sweep's mesh (2.8k tets), unless a run names another
 
 RUNS = {
     "quick": [{"kind": "courant", "C": c} for c in (0.6, 1.0, 1.7, 2.0, 3.0)]
@@ -38,7 +39,10 @@ RUNS = {
     + [{"kind": "locking", "formulation": f, "tets": 6000}
        for f in ("constant_strain", "nodal_pressure")],
     "full": [{"kind": "courant", "C": c}
-             for c in (0.3, 0.6, 0.9, 1.0, 1.2, 1.4, 1.6, 1.7, 1.8, 2.0, 2.2, 2.5, 3.0)]
+             for c in (0.3, 0.6, 0.9, 1.0, 1.2, 1.4, 1.6, 1.7, 1.8, 1.9, 2.0, 2.2, 2.5, 3.0)]
+    # The limit on two finer meshes of the same rod (rod_rebound's 12k and 36k targets).
+    + [{"kind": "courant", "C": c, "tets": n} for n in (12000, 36000)
+       for c in (1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 2.0)]
     + [{"kind": "viscosity", "on": on, "cells": n} for on in (True, False) for n in (100, 200, 400)]
     + [{"kind": "mesh", "quality": q, "size": s} for s in (0.0012, 0.0008)
        for q in ("poor", "improved")]
@@ -50,7 +54,8 @@ RUNS = {
 def run_name(p):
     k = p["kind"]
     if k == "courant":
-        return f"courant_{p['C']:g}"
+        n = p.get("tets", COURANT_TETS)
+        return f"courant_{p['C']:g}" + ("" if n == COURANT_TETS else f"_{n // 1000}k")
     if k == "viscosity":
         return f"visc_{'on' if p['on'] else 'off'}_N{p['cells']}"
     if k == "mesh":
@@ -63,7 +68,8 @@ def series_name(p):
     k = p["kind"]
     if k == "courant":
         band = "C <= 1, documented stable" if p["C"] <= 1.0 else "C > 1"
-        return f"Courant sweep, {band} (elastic rod end-on, 2.8k tets)"
+        n = p.get("tets", COURANT_TETS)
+        return f"Courant sweep, {band} (elastic rod end-on, target {n // 1000}k tets)"
     if k == "viscosity":
         return f"Cu 1000 m/s shock, viscosity {'on' if p['on'] else 'off'}"
     if k == "mesh":
@@ -72,12 +78,13 @@ def series_name(p):
 
 
 def courant(ctx, p):
-    # The rod_rebound end-on rod on its quick mesh.
-    shape_p = {"kind": "axial", "tets": 4000}
+    # The rod_rebound end-on rod on its quick mesh (or a finer one of its full tier).
+    n = p.get("tets", COURANT_TETS)
+    shape_p = {"kind": "axial", "tets": n}
     L, R = ROD.ROD["L"], ROD.ROD["R"]
     shape = ctx.write_scene(ROD.HERE / "shape.yaml.in", name="shape.yaml",
                             a=f"[0, 0, {ROD.GAP:g}]", b=f"[0, 0, {ROD.GAP + L:.17g}]",
-                            radius=f"{R:.17g}", gap=f"{ROD.GAP:g}", target_tets=4000)
+                            radius=f"{R:.17g}", gap=f"{ROD.GAP:g}", target_tets=n)
     _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "rod.msh"])
     res = ROD.measure(ctx, shape_p, "rod.msh", cpu_mesh, wall_mesh, courant=p["C"],
                       allow_blowup=True)
@@ -202,21 +209,32 @@ def plot(out, records):
     cr = [r for r in runs if r.startswith("courant_")]
     if cr:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
+        meshes = list(dict.fromkeys(run.split("_")[2] if run.count("_") > 1 else "4k"
+                                    for run in cr))
+        colours = dict(zip(meshes, ("b", "g", "m", "c")))
         for run in cr:
             C = float(run.split("_")[1])
+            mesh = run.split("_")[2] if run.count("_") > 1 else "4k"
+            col = colours[mesh]
             ct = by.get((run, "contact_time"))
             if ct is None:
-                a1.plot(C, 1, "rx", ms=12, mew=2)
-                a2.axvline(C, color="r", ls=":", lw=0.8)
+                # One row of crosses per mesh, so that they do not hide each other.
+                a1.plot(C, 0.8 ** meshes.index(mesh), "x", color=col, ms=12, mew=2)
+                a2.axvline(C, color=col, ls=":", lw=0.8)
                 continue
             bad = val(run, "clean_outcome") == 0  # finished, but wrong: undetected
-            a1.plot(C, abs(ct["rel_error"]), "rs" if bad else "bo", mfc="none" if bad else "b")
-            a2.plot(C, val(run, "dt_mean") * 1e9, "rs" if bad else "ko", mfc="none" if bad else "k")
+            a1.plot(C, abs(ct["rel_error"]), "s" if bad else "o", color=col,
+                    mfc="none" if bad else col)
+            a2.plot(C, val(run, "dt_mean") * 1e9, "s" if bad else "o", color=col,
+                    mfc="none" if bad else col)
+        for mesh, col in colours.items():
+            a2.plot([], [], "o", color=col, label=f"target {mesh} tets")
+        a2.legend(fontsize=7)
         a1.set_yscale("log")
         a1.set_xlabel("Courant number")
         a1.set_ylabel("|contact time error|")
         a1.set_title("o stable, □ finished but energy balance ~1 (undetected), x blow-up "
-                     "detected", fontsize=8)
+                     "detected (colour: mesh)", fontsize=8)
         a1.axvline(1.0, color="gray", ls="--", lw=0.8)
         a1.grid(True, which="both", alpha=0.3)
         a2.set_xlabel("Courant number")
