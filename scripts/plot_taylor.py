@@ -37,7 +37,8 @@ def profile(x, bins=40):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("results", help="results.h5 of the run (energy.jsonl beside it)")
-    ap.add_argument("--velocity", type=float, required=True, help="impact speed, m/s (selects the test)")
+    ap.add_argument("--velocity", type=float, required=True,
+                    help="impact speed, m/s (selects the test)")
     ap.add_argument("-o", "--output", required=True, help="PNG to write")
     a = ap.parse_args()
     results = Path(a.results)

@@ -47,6 +47,10 @@ set_tests_properties(verification_rod_rebound_rigid_reference PROPERTIES LABELS 
 add_test(NAME verification_report_cost_table
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cost_table.py)
 set_tests_properties(verification_report_cost_table PROPERTIES LABELS unit)
+# The spectral stability limit (spectral.py) against dense matrices assembled independently.
+add_test(NAME verification_spectral_limit
+         COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spectral.py)
+set_tests_properties(verification_spectral_limit PROPERTIES LABELS unit)
 # taylor_cu's profile comparison against identities (on the profile, moved out, cut short).
 add_test(NAME verification_taylor_cu_profile_errors
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cases/taylor_cu/test_profile_errors.py)

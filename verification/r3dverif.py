@@ -319,7 +319,8 @@ def cost_table(records):
     """Per case: the number of runs, their CPU seconds in all, and the dearest run; then the
     matrix's total. A run's CPU time is on each of its records, so runs are counted once."""
     runs = dict(((r["case"], r["run"]), r["cpu_s"]) for r in records)
-    lines = ["## Cost", "", "| case | runs | CPU s | dearest run | its CPU s |", "|---|---|---|---|---|"]
+    lines = ["## Cost", "", "| case | runs | CPU s | dearest run | its CPU s |",
+             "|---|---|---|---|---|"]
     for case in dict.fromkeys(c for c, _ in runs):
         mine = {run: cpu for (c, run), cpu in runs.items() if c == case}
         dear = max(mine, key=mine.get)

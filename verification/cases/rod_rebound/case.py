@@ -153,10 +153,11 @@ def run(ctx, p):
 
 
 def measure(ctx, p, mesh_file, cpu_mesh=0.0, wall_mesh=0.0, courant=0.6,
-            viscosity="{linear: 0.06, quadratic: 1.5}", allow_blowup=False):
+            viscosity="{linear: 0.06, quadratic: 1.5}", allow_blowup=False,
+            formulation="nodal_pressure"):
     """Runs the rod of p on RUN_DIR/mesh_file and measures it. With allow_blowup, a run that
     stops with the solver's blow-up message returns {"blew_up": message, ...} instead of
-    raising (the stability case's Courant sweep)."""
+    raising (the stability case's Courant sweep, which also runs the plain tet)."""
     kind = p["kind"]
     L = (CYL if kind == "tilted" else ROD)["L"]
     R = (CYL if kind == "tilted" else ROD)["R"]
@@ -178,7 +179,7 @@ def measure(ctx, p, mesh_file, cpu_mesh=0.0, wall_mesh=0.0, courant=0.6,
                             viscosity=viscosity,
                             times="[" + ", ".join(f"{t:.17g}" for t in times) + "]",
                             wall_velocity=f"{1e-7 * v0:g}", rho0=f"{RHO0:g}", K=f"{K:.17g}",
-                            strength=strength, mesh=mesh_file)
+                            strength=strength, mesh=mesh_file, formulation=formulation)
     if allow_blowup:
         out = ctx.run_dir / "out"
         rc, stdout, stderr, cpu, wall = ctx.call_status(

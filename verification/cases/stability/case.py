@@ -3,13 +3,17 @@ limit is detected), the artificial viscosity off/on behind a shock (post-shock r
 external (Gmsh, unoptimised) mesh against the same mesh after `reactor3d mesh improve` (time step
 and error), and the plain tetrahedron's volumetric locking in the J2 Taylor bar against the
 locking-free element. Each has its chart (stability_*.png). See README.md."""
+import hashlib
 import importlib.util
 import json
+import re
+import sys
 from pathlib import Path
 
 import numpy as np
 
 import r3dverif
+import spectral
 
 HERE = Path(__file__).resolve().parent
 CASES = HERE.parent
@@ -30,7 +34,11 @@ LENGTH = 0.010  # m, flyer and target of the shock column
 FRACTION = 0.6  # the target shock has crossed this fraction of the target
 VISC_ON = "{linear: 0.06, quadratic: 1.5}"
 VISC_OFF = "{linear: 0, quadratic: 0}"
-COURANT_TETS = 4000  # target of the sweep's mesh (2.8k tets), unless a run names another
+COURANT_TETS = 4000  # target of the sweep's mesh (2.6k tets), unless a run names another
+# Within this fraction of the mesh's spectral limit C* (spectral.py) a run may go either way (the
+# artificial viscosity, left out of C*, lowers the limit in compressed elements; the step is
+# re-evaluated as the rod deforms); beyond it the outcome must be the predicted one.
+SPECTRAL_BAND = 0.02
 
 RUNS = {
     "quick": [{"kind": "courant", "C": c} for c in (0.6, 1.0, 1.7, 2.0, 3.0)]
@@ -43,6 +51,9 @@ RUNS = {
     # The limit on two finer meshes of the same rod (rod_rebound's 12k and 36k targets).
     + [{"kind": "courant", "C": c, "tets": n} for n in (12000, 36000)
        for c in (1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 2.0)]
+    # The plain tet on the three meshes (its C* is lower: 1.0-1.3).
+    + [{"kind": "courant", "C": c, "tets": n, "formulation": "constant_strain"}
+       for n in (4000, 12000, 36000) for c in (1.0, 1.2, 1.4)]
     + [{"kind": "viscosity", "on": on, "cells": n} for on in (True, False) for n in (100, 200, 400)]
     + [{"kind": "mesh", "quality": q, "size": s} for s in (0.0012, 0.0008)
        for q in ("poor", "improved")]
@@ -55,7 +66,8 @@ def run_name(p):
     k = p["kind"]
     if k == "courant":
         n = p.get("tets", COURANT_TETS)
-        return f"courant_{p['C']:g}" + ("" if n == COURANT_TETS else f"_{n // 1000}k")
+        return (f"courant_{p['C']:g}" + ("" if n == COURANT_TETS else f"_{n // 1000}k")
+                + ("_cst" if p.get("formulation") == "constant_strain" else ""))
     if k == "viscosity":
         return f"visc_{'on' if p['on'] else 'off'}_N{p['cells']}"
     if k == "mesh":
@@ -69,7 +81,8 @@ def series_name(p):
     if k == "courant":
         band = "C <= 1, documented stable" if p["C"] <= 1.0 else "C > 1"
         n = p.get("tets", COURANT_TETS)
-        return f"Courant sweep, {band} (elastic rod end-on, target {n // 1000}k tets)"
+        plain = ", plain tet" if p.get("formulation") == "constant_strain" else ""
+        return f"Courant sweep, {band} (elastic rod end-on, target {n // 1000}k tets{plain})"
     if k == "viscosity":
         return f"Cu 1000 m/s shock, viscosity {'on' if p['on'] else 'off'}"
     if k == "mesh":
@@ -77,9 +90,29 @@ def series_name(p):
     return f"J2 Taylor bar, {p['formulation']}"
 
 
+_SPECTRAL = {}  # (mesh file digest, formulation) -> spectral.critical_courant's result
+
+
+def spectral_limit(mesh_path, formulation):
+    """C* of the rod's mesh (spectral.critical_courant with rod_rebound's material), computed
+    once per mesh and formulation in this process; also the tet count."""
+    key = (hashlib.sha1(Path(mesh_path).read_bytes()).hexdigest(), formulation)
+    if key not in _SPECTRAL:
+        sys.path.insert(0, str(r3dverif.ROOT / "scripts"))
+        from plot_mesh_cap import read_msh
+        nodes, tets, _ = read_msh(mesh_path)
+        index = {tag: i for i, tag in enumerate(nodes)}
+        X = np.array(list(nodes.values()))
+        T = np.array([[index[a] for a in t] for t in tets])
+        c_star = spectral.critical_courant(X, T, ROD.RHO0, ROD.K, ROD.G, formulation)[0]
+        _SPECTRAL[key] = (c_star, len(T))
+    return _SPECTRAL[key]
+
+
 def courant(ctx, p):
     # The rod_rebound end-on rod on its quick mesh (or a finer one of its full tier).
     n = p.get("tets", COURANT_TETS)
+    formulation = p.get("formulation", "nodal_pressure")
     shape_p = {"kind": "axial", "tets": n}
     L, R = ROD.ROD["L"], ROD.ROD["R"]
     shape = ctx.write_scene(ROD.HERE / "shape.yaml.in", name="shape.yaml",
@@ -87,16 +120,26 @@ def courant(ctx, p):
                             radius=f"{R:.17g}", gap=f"{ROD.GAP:g}", target_tets=n)
     _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "rod.msh"])
     res = ROD.measure(ctx, shape_p, "rod.msh", cpu_mesh, wall_mesh, courant=p["C"],
-                      allow_blowup=True)
+                      allow_blowup=True, formulation=formulation)
     C = p["C"]
+    c_star, ntet = spectral_limit(ctx.run_dir / "rod.msh", formulation)
+
+    def predicted(q, stable):
+        """The spectral limit, and the outcome against it beyond SPECTRAL_BAND."""
+        q["spectral_limit"] = (c_star, float("nan"))
+        if abs(C / c_star - 1.0) > SPECTRAL_BAND:
+            q["outcome_as_predicted"] = (1.0 if stable == (C < c_star) else 0.0, 1.0)
+        return q
+
     if "blew_up" in res:
         detected = res["blew_up"] is not None and "element" in res["blew_up"]
         q = {"clean_outcome": (1.0 if detected else 0.0, 1.0)}
         if C <= 1.0:
             q["stable"] = (0.0, 1.0)
-        res.update({"quantities": q, "h": None, "tets": None, "cycles": None,
+        res.update({"quantities": predicted(q, False), "h": None, "tets": ntet, "cycles": None,
                     "note": res["blew_up"]})
-        (ctx.run_dir / "outcome.json").write_text(json.dumps({"C": C, "blew_up": res["blew_up"]}))
+        (ctx.run_dir / "outcome.json").write_text(json.dumps({"C": C, "blew_up": res["blew_up"],
+                                                              "spectral_limit": c_star}))
         return res
     q = res["quantities"]
     energy = r3dverif.read_energy(ctx.run_dir / "out" / "energy.jsonl")
@@ -108,10 +151,11 @@ def courant(ctx, p):
            "energy_balance": q["energy_balance"], "dt_mean": (dt_mean, float("nan"))}
     if C <= 1.0:
         out["stable"] = (1.0, 1.0)
-    res["quantities"] = out
+    res["quantities"] = predicted(out, ok)
     res["h"] = None
     (ctx.run_dir / "outcome.json").write_text(json.dumps({"C": C, "blew_up": None,
-                                                          "dt_mean": dt_mean}))
+                                                          "dt_mean": dt_mean,
+                                                          "spectral_limit": c_star}))
     return res
 
 
@@ -208,18 +252,21 @@ def plot(out, records):
     # Courant sweep.
     cr = [r for r in runs if r.startswith("courant_")]
     if cr:
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
-        meshes = list(dict.fromkeys(run.split("_")[2] if run.count("_") > 1 else "4k"
-                                    for run in cr))
-        colours = dict(zip(meshes, ("b", "g", "m", "c")))
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 3.8))
+
+        def sweep(run):  # courant_<C>[_<n>k][_cst] -> (C, mesh and formulation label)
+            m = re.fullmatch(r"courant_([0-9.]+)(?:_([0-9]+k))?(_cst)?", run)
+            return float(m.group(1)), (f"target {m.group(2) or '4k'} tets"
+                                       + (", plain tet" if m.group(3) else ""))
+        series = list(dict.fromkeys(sweep(run)[1] for run in cr))
+        colours = dict(zip(series, ("b", "g", "m", "c", "tab:orange", "tab:brown")))
+        rows = {s_: 0.8 ** i for i, s_ in enumerate(series)}  # crosses do not hide each other
         for run in cr:
-            C = float(run.split("_")[1])
-            mesh = run.split("_")[2] if run.count("_") > 1 else "4k"
-            col = colours[mesh]
+            C, label = sweep(run)
+            col = colours[label]
             ct = by.get((run, "contact_time"))
             if ct is None:
-                # One row of crosses per mesh, so that they do not hide each other.
-                a1.plot(C, 0.8 ** meshes.index(mesh), "x", color=col, ms=12, mew=2)
+                a1.plot(C, rows[label], "x", color=col, ms=12, mew=2)
                 a2.axvline(C, color=col, ls=":", lw=0.8)
                 continue
             bad = val(run, "clean_outcome") == 0  # finished, but wrong: undetected
@@ -227,15 +274,36 @@ def plot(out, records):
                     mfc="none" if bad else col)
             a2.plot(C, val(run, "dt_mean") * 1e9, "s" if bad else "o", color=col,
                     mfc="none" if bad else col)
-        for mesh, col in colours.items():
-            a2.plot([], [], "o", color=col, label=f"target {mesh} tets")
-        a2.legend(fontsize=7)
+        for label, col in colours.items():
+            limits = [val(run, "spectral_limit") for run in cr if sweep(run)[1] == label]
+            limits = [c for c in limits if c is not None]
+            if limits:  # the mesh's spectral limit C* (spectral.py), dashed
+                a1.axvline(limits[0], color=col, ls="--", lw=1.0)
+            a2.plot([], [], "o", color=col,
+                    label=label + (f", C* = {limits[0]:.3f}" if limits else ""))
+        a2.legend(fontsize=6)
+        # Every run against its mesh's C*: stable below 1, detected blow-up above.
+        for run in cr:
+            C, label = sweep(run)
+            c_star = val(run, "spectral_limit")
+            if c_star is None:
+                continue
+            stable = by.get((run, "contact_time")) is not None
+            a3.plot(C / c_star, series.index(label), "o" if stable else "x",
+                    color=colours[label], ms=7 if stable else 10, mew=2)
+        a3.axvline(1.0, color="k", lw=1.0)
+        for edge in (1.0 - SPECTRAL_BAND, 1.0 + SPECTRAL_BAND):
+            a3.axvline(edge, color="gray", ls=":", lw=0.8)
+        a3.set_yticks(range(len(series)))
+        a3.set_yticklabels(series, fontsize=6)
+        a3.set_xlabel("C / C* (o finished and right, x blow-up detected)")
+        a3.grid(True, axis="x", alpha=0.3)
         a1.set_yscale("log")
         a1.set_xlabel("Courant number")
         a1.set_ylabel("|contact time error|")
-        a1.set_title("o stable, □ finished but energy balance ~1 (undetected), x blow-up "
-                     "detected (colour: mesh)", fontsize=8)
-        a1.axvline(1.0, color="gray", ls="--", lw=0.8)
+        a1.set_title("o stable, □ finished but wrong (undetected), x blow-up detected; "
+                     "dashed: the spectral limit C*", fontsize=8)
+        a1.axvline(1.0, color="gray", ls="-", lw=0.5)
         a1.grid(True, which="both", alpha=0.3)
         a2.set_xlabel("Courant number")
         a2.set_ylabel("mean time step, ns (dotted: blew up)")
