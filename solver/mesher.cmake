@@ -85,6 +85,19 @@ add_test(NAME reactor3d_mesh_improve_small
 set_tests_properties(reactor3d_mesh_improve_small PROPERTIES LABELS unit
                      DEPENDS reactor3d_mesh_small_cylinder
                      PASS_REGULAR_EXPRESSION "\"inverted\": 0")
+# A coarse external mesh whose improved version loses volume: Gmsh's unoptimised rod with about
+# two elements across its radius (the stability case's 1.2 mm mesh). The in-place candidate is
+# kept and loses 2.41 % of the volume, beyond the 2 % tolerance: a warning says so.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/coarse_rod.geo
+     "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 1e-06, 0, 0, 0.05, 0.0025};\n"
+     "Physical Volume(1) = {1};\nMesh.CharacteristicLengthMin = 0.0012;\n"
+     "Mesh.CharacteristicLengthMax = 0.0012;\nMesh.Optimize = 0;\nMesh.OptimizeNetgen = 0;\n"
+     "Mesh.Algorithm3D = 1;\n")
+add_test(NAME reactor3d_mesh_improve_warns_of_volume_loss
+         COMMAND sh -c "/usr/bin/gmsh -3 -format msh41 -o coarse_rod.msh coarse_rod.geo > /dev/null && '$<TARGET_FILE:reactor3d>' mesh improve coarse_rod.msh -o coarse_rod_improved.msh"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(reactor3d_mesh_improve_warns_of_volume_loss PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "the kept 'input' candidate changes the volume by -2\\.4[0-9] % of the input's, beyond the 2 %")
 # Bad input written here rather than committed: an STL of two overlapping closed boxes (each closed
 # and manifold, so only the self-intersection test refuses it) and its scene; .msh files made from
 # inverted.msh with a node tag that does not exist, cut short, and with a malformed number.

@@ -1046,6 +1046,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             vol_in +=
                 signed_volume(in.corner(t, 0), in.corner(t, 1), in.corner(t, 2), in.corner(t, 3));
         std::vector<std::uint8_t> eligible(cands.size(), 0);
+        std::vector<double> volume_change(cands.size(), 0.0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
             const Candidate& c = cands[k];
             double vol = 0;
@@ -1056,6 +1057,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             if (!c.kind.empty())
                 check_mesh(d, c.grid, c.kind, 0.1 * mean_edge, cs);
             const double dv = vol / vol_in - 1.0;
+            volume_change[k] = dv;
             const double dn =
                 static_cast<double>(c.grid.num_nodes()) / static_cast<double>(in.num_nodes()) - 1.0;
             eligible[k] = c.grid.num_tets() > 0 &&
@@ -1079,6 +1081,14 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
                 best = k;
         }
         log::info("improve: kept the '{}' candidate", cands[best].name);
+        // The input optimised in place is eligible whatever its volume; say so when the kept
+        // candidate is beyond the tolerance (a coarse curved input, e.g. 2.4 % on a Gmsh rod
+        // with two elements across its radius).
+        if (std::abs(volume_change[best]) > opt.volume_tolerance)
+            log::warn("improve: the kept '{}' candidate changes the volume by {:+.2f} % of the "
+                      "input's, beyond the {:g} % the re-triangulated candidates are held to; a "
+                      "finer input mesh loses less",
+                      cands[best].name, 100 * volume_change[best], 100 * opt.volume_tolerance);
         g = std::move(cands[best].grid);
         st.optimise = cands[best].opt;
         res.kind = std::move(cands[best].kind);
