@@ -15,6 +15,9 @@ import numpy as np
 import r3dverif
 import spectral
 
+sys.path.insert(0, str(r3dverif.ROOT / "scripts"))
+from plot_mesh_cap import read_msh  # noqa: E402  (the .msh reader the mesh scripts share)
+
 HERE = Path(__file__).resolve().parent
 CASES = HERE.parent
 
@@ -90,7 +93,7 @@ def series_name(p):
     return f"J2 Taylor bar, {p['formulation']}"
 
 
-_SPECTRAL = {}  # (mesh file digest, formulation) -> spectral.critical_courant's result
+_SPECTRAL = {}  # (mesh file digest, formulation) -> (C*, tet count)
 
 
 def spectral_limit(mesh_path, formulation):
@@ -98,8 +101,6 @@ def spectral_limit(mesh_path, formulation):
     once per mesh and formulation in this process; also the tet count."""
     key = (hashlib.sha1(Path(mesh_path).read_bytes()).hexdigest(), formulation)
     if key not in _SPECTRAL:
-        sys.path.insert(0, str(r3dverif.ROOT / "scripts"))
-        from plot_mesh_cap import read_msh
         nodes, tets, _ = read_msh(mesh_path)
         index = {tag: i for i, tag in enumerate(nodes)}
         X = np.array(list(nodes.values()))
