@@ -88,11 +88,16 @@ set_tests_properties(reactor3d_mesh_improve_small PROPERTIES LABELS unit
 # A coarse external mesh whose improved version loses volume: Gmsh's unoptimised rod with about
 # two elements across its radius (the stability case's 1.2 mm mesh). The in-place candidate is
 # kept and loses 2.41 % of the volume, beyond the 2 % tolerance: a warning says so.
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/coarse_rod.geo
-     "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 1e-06, 0, 0, 0.05, 0.0025};\n"
-     "Physical Volume(1) = {1};\nMesh.CharacteristicLengthMin = 0.0012;\n"
-     "Mesh.CharacteristicLengthMax = 0.0012;\nMesh.Optimize = 0;\nMesh.OptimizeNetgen = 0;\n"
-     "Mesh.Algorithm3D = 1;\n")
+set(radius 0.0025)  # the stability case's own template, filled in by CMake
+set(length 0.05)
+set(gap 1e-06)
+set(size 0.0012)
+configure_file(${PROJECT_SOURCE_DIR}/verification/cases/stability/rod.geo.in
+               ${CMAKE_CURRENT_BINARY_DIR}/coarse_rod.geo)
+unset(radius)
+unset(length)
+unset(gap)
+unset(size)
 add_test(NAME reactor3d_mesh_improve_warns_of_volume_loss
          COMMAND sh -c "/usr/bin/gmsh -3 -format msh41 -o coarse_rod.msh coarse_rod.geo > /dev/null && '$<TARGET_FILE:reactor3d>' mesh improve coarse_rod.msh -o coarse_rod_improved.msh"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -289,15 +289,17 @@ def plot(out, records):
             c_star = val(run, "spectral_limit")
             if c_star is None:
                 continue
-            stable = by.get((run, "contact_time")) is not None
-            a3.plot(C / c_star, series.index(label), "o" if stable else "x",
-                    color=colours[label], ms=7 if stable else 10, mew=2)
+            finished = by.get((run, "contact_time")) is not None
+            bad = finished and val(run, "clean_outcome") == 0  # finished, but wrong
+            a3.plot(C / c_star, series.index(label),
+                    ("s" if bad else "o") if finished else "x", color=colours[label],
+                    mfc="none" if bad else colours[label], ms=7 if finished else 10, mew=2)
         a3.axvline(1.0, color="k", lw=1.0)
         for edge in (1.0 - SPECTRAL_BAND, 1.0 + SPECTRAL_BAND):
             a3.axvline(edge, color="gray", ls=":", lw=0.8)
         a3.set_yticks(range(len(series)))
         a3.set_yticklabels(series, fontsize=6)
-        a3.set_xlabel("C / C* (o finished and right, x blow-up detected)")
+        a3.set_xlabel("C / C* (o finished and right, □ finished but wrong, x blow-up detected)")
         a3.grid(True, axis="x", alpha=0.3)
         a1.set_yscale("log")
         a1.set_xlabel("Courant number")
