@@ -1,6 +1,8 @@
 # The verification matrix's cases as ctest tests: each runs verification/run_matrix.py on one
 # case (quick tier: label `verification`, in CI; full tier: label `full`). The runner exits
 # non-zero when a measured quantity misses its tolerance (cases/<case>/tolerances.json).
+add_subdirectory(axisym)
+
 set(R3D_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, h5py, matplotlib (Debian's)")
 
 function(r3d_verification_case case tier label timeout)

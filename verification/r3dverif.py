@@ -129,10 +129,10 @@ class Context:
         self.run_dir = self.work_root
 
     def check_binaries(self):
-        for b in ("reactor3d", "eos-lab"):
+        for b in ("reactor3d", "eos-lab", "r3d-axisym"):
             if not (self.bin / b).exists():
                 raise SystemExit(f"run_matrix: {self.bin / b} not found; build it "
-                                 f"(cmake --build build --target reactor3d eos-lab) or set "
+                                 f"(cmake --build build --target reactor3d eos-lab r3d-axisym) or set "
                                  f"R3D_BUILD_DIR to the build directory")
 
     def for_run(self, case, run):

@@ -1,6 +1,7 @@
 """The 227 m/s J2 copper-bar benchmark (numerical) against other codes' converged final
 impact-face radius and final length. See README.md."""
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -23,13 +24,21 @@ RUNS = {
              for f in ({"formulation": "constant_strain"}, {"formulation": "nodal_pressure"},
                        {"formulation": "nodal_pressure", "weight": WEIGHT})],
 }
+# The same bar in the axisymmetric Q1/P0 reference solver (verification/axisym), square cells,
+# this many across the radius.
+RUNS["quick"] += [{"axisym": 8}]
+RUNS["full"] += [{"axisym": n} for n in (8, 16, 32)]
 
 
 def run_name(p):
+    if "axisym" in p:
+        return f"axisym_{p['axisym']}"
     return f"{p['tets'] // 1000}k{r3dverif.formulation_suffix(p)}"
 
 
 def series_name(p):
+    if "axisym" in p:
+        return "axisym Q1/P0"
     return r3dverif.formulation_series(p)
 
 
@@ -49,7 +58,24 @@ def reference():
     return radius, length
 
 
+def run_axisym(ctx, p):
+    """The bar in r3d-axisym: the impact face's rim radius and the length, as for the tets."""
+    ref_radius, ref_length = reference()
+    scene = ctx.write_scene(HERE / "axisym.yaml.in", name="axisym.yaml",
+                            cells_radial=p["axisym"])
+    stdout, cpu, wall = ctx.call(["r3d-axisym", scene, "--threads", ctx.threads,
+                                  "-o", ctx.run_dir / "result.json",
+                                  "--profile", ctx.run_dir / "profile.csv"])
+    res = json.loads(stdout)
+    return {"quantities": {"impact_face_radius": (res["face_radius_m"] * 1e3, ref_radius),
+                           "final_length": (res["length_m"] * 1e3, ref_length)},
+            "h": R0 / p["axisym"], "cpu_s": cpu, "wall_s": wall, "tets": None,
+            "cycles": res["cycles"]}
+
+
 def run(ctx, p):
+    if "axisym" in p:
+        return run_axisym(ctx, p)
     ref_radius, ref_length = reference()
     cpu_mesh, wall_mesh = r3dverif.mesh_taylor_bar(ctx, L0, R0, p["tets"], GAP)
     scene = ctx.write_scene(HERE / "scene.yaml.in", formulation=r3dverif.formulation_keys(p))

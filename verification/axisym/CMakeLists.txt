@@ -1,0 +1,41 @@
+# r3d-axisym: the axisymmetric Q1/P0 Taylor-bar reference solver (README.md). Independent of the
+# 3D solver: it links only the YAML input layer.
+add_library(r3daxisym axisym.cpp)
+target_include_directories(r3daxisym PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(r3daxisym PUBLIC r3dcommon PRIVATE r3d_options)
+if(R3D_OPENMP)
+    target_link_libraries(r3daxisym PRIVATE OpenMP::OpenMP_CXX)
+endif()
+
+add_executable(r3d-axisym main.cpp)
+target_link_libraries(r3d-axisym PRIVATE r3daxisym r3dcommon CLI11::CLI11 r3d_options)
+if(R3D_OPENMP)
+    target_link_libraries(r3d-axisym PRIVATE OpenMP::OpenMP_CXX)
+endif()
+set_target_properties(r3d-axisym PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+r3d_add_gtest(NAME test_axisym SOURCES test_axisym.cpp LIBS r3daxisym)
+
+# Bad input: the message names the file, the field and the value; exit non-zero, no crash.
+set(_ax ${CMAKE_CURRENT_BINARY_DIR})
+file(WRITE ${_ax}/bad_density.yaml
+     "bar: {R0: 0.0032, L0: 0.0324, velocity: 227, cells_radial: 4}\nend_time: 8.0e-5\n"
+     "material:\n  rho0: -8930\n  eos: {type: linear, K: 1.3e11}\n  strength: {G: 4.3e10, A: 4.0e8}\n")
+file(WRITE ${_ax}/bad_field.yaml
+     "bar: {R0: 0.0032, L0: 0.0324, velocity: 227, cells_radial: 4}\nend_time: 8.0e-5\n"
+     "viscosty: {linear: 0}\n"
+     "material:\n  rho0: 8930\n  eos: {type: linear, K: 1.3e11}\n  strength: {G: 4.3e10, A: 4.0e8}\n")
+add_test(NAME axisym_negative_density
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
+                 "bad_density.yaml:4:9: material.rho0: must be > 0, got -8930"
+                 $<TARGET_FILE:r3d-axisym> ${_ax}/bad_density.yaml)
+add_test(NAME axisym_unknown_field
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
+                 "bad_field.yaml:3:1: viscosty: unknown field 'viscosty'; did you mean 'viscosity'\\?"
+                 $<TARGET_FILE:r3d-axisym> ${_ax}/bad_field.yaml)
+add_test(NAME axisym_missing_file
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
+                 "/nonexistent/scene.yaml: cannot open file"
+                 $<TARGET_FILE:r3d-axisym> /nonexistent/scene.yaml)
+set_tests_properties(axisym_negative_density axisym_unknown_field axisym_missing_file
+                     PROPERTIES LABELS unit)

@@ -1,0 +1,106 @@
+// r3d-axisym SCENE.yaml [-o result.json] [--profile profile.csv]: runs an axisymmetric Taylor bar
+// (README.md in this directory) and prints its result as one JSON object.
+#include "axisym.hpp"
+
+#include "r3d/common/yaml.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+/// Writes text to path through a temporary file renamed over it, so that a failed write never
+/// leaves a truncated result behind.
+void write_atomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp);
+        if (!f)
+            throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp));
+        f << text;
+        if (!f.flush())
+            throw std::runtime_error(fmt::format("{}: write failed", tmp));
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Axisymmetric Q1/P0 Taylor-bar reference solver (verification/axisym)"};
+    std::string scene_path, out_json, out_profile;
+    app.add_option("scene", scene_path, "scene file (README.md)")->required();
+    app.add_option("-o,--output", out_json, "write the result JSON here as well");
+    app.add_option("--profile", out_profile, "write the final outer profile (z, r in m) as CSV");
+    std::string out_nodes;
+    app.add_option("--nodes", out_nodes,
+                   "write every node's grid index (i radial, j axial) and final r, z (m) as CSV");
+    int threads = 0;
+    app.add_option("--threads", threads, "OpenMP threads (default: the OpenMP default)")
+        ->check(CLI::Range(1, 1024));
+    CLI11_PARSE(app, argc, argv);
+#ifdef _OPENMP
+    if (threads > 0)
+        omp_set_num_threads(threads);
+#endif
+    try {
+        const auto scene = r3d::axisym::read_scene(scene_path);
+        const std::clock_t c0 = std::clock();
+        const auto w0 = std::chrono::steady_clock::now();
+        const auto res = r3d::axisym::run(scene);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        const std::string json = fmt::format(
+            "{{\"elements\": {}, \"nodes\": {}, \"cycles\": {}, \"time_s\": {:.9g}, "
+            "\"dt_first_s\": {:.6g}, \"dt_min_s\": {:.6g}, \"length_m\": {:.9g}, "
+            "\"face_radius_m\": {:.9g}, \"contact_radius_m\": {:.9g}, \"max_radius_m\": {:.9g}, "
+            "\"bulge_radius_m\": {:.9g}, "
+            "\"kinetic0_J\": {:.9g}, \"kinetic_J\": {:.9g}, \"internal_J\": {:.9g}, "
+            "\"plastic_work_J\": {:.9g}, \"wall_J\": {:.9g}, \"max_eps_p\": {:.6g}, "
+            "\"contact_end_s\": {:.6g}, \"velocity_z_m_s\": {:.6g}, \"dt_element\": {}, \"cpu_s\": "
+            "{:.3f}, \"wall_s\": {:.3f}}}\n",
+            res.elements, res.nodes, res.cycles, res.time, res.dt_first, res.dt_min, res.length,
+            res.face_radius, res.contact_radius, res.max_radius, res.bulge_radius, res.kinetic0,
+            res.kinetic, res.internal, res.plastic_work, res.wall_work, res.max_eps_p,
+            res.contact_end, res.velocity_z, res.dt_element, cpu, wall);
+        if (!out_profile.empty()) {
+            std::string csv = "z_m,r_m\n";
+            for (const auto& [zz, rr] : res.outer_profile)
+                csv += fmt::format("{:.9g},{:.9g}\n", zz, rr);
+            write_atomically(out_profile, csv);
+        }
+        if (!out_nodes.empty()) {
+            std::string csv = "i,j,r_m,z_m\n";
+            const int nnr = scene.cells_radial + 1;
+            for (std::size_t a = 0; a < res.final_nodes.size(); ++a)
+                csv += fmt::format("{},{},{:.9g},{:.9g}\n", static_cast<int>(a) % nnr,
+                                   static_cast<int>(a) / nnr, res.final_nodes[a][0],
+                                   res.final_nodes[a][1]);
+            write_atomically(out_nodes, csv);
+        }
+        if (!out_json.empty())
+            write_atomically(out_json, json);
+        std::cout << json;
+    } catch (const r3d::yaml::InputError& e) {
+        std::cerr << "r3d-axisym: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "r3d-axisym: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
