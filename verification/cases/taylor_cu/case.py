@@ -31,7 +31,10 @@ RUNS = {
 # The same bars in the axisymmetric Q1/P0 reference solver (verification/axisym): another element
 # family and code on the same model, this many square cells across the radius.
 RUNS["quick"] += [{"velocity": 190.0, "axisym": 8}]
-RUNS["full"] += [{"velocity": v, "axisym": n} for v in (190.0, 146.0, 130.0) for n in (8, 16, 32)]
+# 32 cells cost ~5 min of CPU at 190 m/s (the foot's wall layer sets the step), so the slower
+# bars stop at 16.
+RUNS["full"] += [{"velocity": 190.0, "axisym": n} for n in (8, 16, 32)]
+RUNS["full"] += [{"velocity": v, "axisym": n} for v in (146.0, 130.0) for n in (8, 16)]
 MATERIAL = r3dverif.ROOT / "eos_lab/materials/Cu.yaml"
 
 

@@ -25,7 +25,8 @@ RUNS = {
                        {"formulation": "nodal_pressure", "weight": WEIGHT})],
 }
 # The same bar in the axisymmetric Q1/P0 reference solver (verification/axisym), square cells,
-# this many across the radius.
+# this many across the radius (32 cells: 180 187 cycles, 653 s of CPU; the axis element on the
+# wall flattens and sets the step).
 RUNS["quick"] += [{"axisym": 8}]
 RUNS["full"] += [{"axisym": n} for n in (8, 16, 32)]
 
