@@ -33,9 +33,18 @@ add_test(NAME axisym_unknown_field
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
                  "bad_field.yaml:3:1: viscosty: unknown field 'viscosty'; did you mean 'viscosity'\\?"
                  $<TARGET_FILE:r3d-axisym> ${_ax}/bad_field.yaml)
+file(WRITE ${_ax}/blow_up.yaml
+     "bar: {R0: 0.0032, L0: 0.0324, velocity: 3000, cells_radial: 4}\nend_time: 8.0e-5\n"
+     "material:\n  rho0: 8930\n  eos: {type: linear, K: 1.3e11}\n  strength: {G: 4.3e10, A: 4.0e8}\n")
+# 3000 m/s on a coarse mesh: a cell inverts in ~2 us; the message names it, where and when.
+add_test(NAME axisym_blow_up_is_reported
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
+                 "blow_up.yaml: element \\([0-9]+, [0-9]+\\) inverted at Gauss point [0-3] \\(det J = .*\\) at r = .* m, z = .* m, t = .* s"
+                 $<TARGET_FILE:r3d-axisym> ${_ax}/blow_up.yaml --threads 1)
 add_test(NAME axisym_missing_file
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/expect_fail.sh
                  "/nonexistent/scene.yaml: cannot open file"
                  $<TARGET_FILE:r3d-axisym> /nonexistent/scene.yaml)
 set_tests_properties(axisym_negative_density axisym_unknown_field axisym_missing_file
+                     axisym_blow_up_is_reported
                      PROPERTIES LABELS unit)

@@ -249,7 +249,7 @@ Scene read_scene(const std::string& path) {
     return s;
 }
 
-Result run(const Scene& sc) {
+Result run(const Scene& sc, const std::function<void(long, double, double)>& progress) {
     const Material& m = sc.material;
     const int nr = sc.cells_radial, nz = sc.cells_axial;
     const int nnr = nr + 1, nnz = nz + 1;
@@ -509,6 +509,8 @@ Result run(const Scene& sc) {
         t += dt;
         dt_prev = dt;
         ++res.cycles;
+        if (progress && res.cycles % 10000 == 0)
+            progress(res.cycles, t, dt);
     }
     for (int e = 0; e < ne; ++e) {
         res.plastic_work += plastic[e];

@@ -11,6 +11,7 @@
 // It shares no code with the 3D solver: only the constitutive model's definition is the same.
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,8 @@ struct Result {
 
 /// Runs the bar to end_time. A blow-up (a non-positive Jacobian at a Gauss point, a non-finite
 /// value) throws std::runtime_error naming the element (i, j), its position and the time.
-Result run(const Scene& s);
+/// `progress`, if set, is called every 10 000 cycles with the cycle, the time and the step.
+Result run(const Scene& s, const std::function<void(long, double, double)>& progress = {});
 
 // The pieces, for the tests.
 

@@ -2,6 +2,7 @@
 // (README.md in this directory) and prints its result as one JSON object.
 #include "axisym.hpp"
 
+#include "r3d/common/cli.hpp"
 #include "r3d/common/yaml.hpp"
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -41,17 +43,25 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 int main(int argc, char** argv) {
     CLI::App app{"Axisymmetric Q1/P0 Taylor-bar reference solver (verification/axisym)"};
-    std::string scene_path, out_json, out_profile;
+    int verbose = 0;
+    r3d::cli::add_common_flags(app, "r3d-axisym", verbose);
+    std::string scene_path, out_json, out_profile, out_nodes;
     app.add_option("scene", scene_path, "scene file (README.md)")->required();
     app.add_option("-o,--output", out_json, "write the result JSON here as well");
     app.add_option("--profile", out_profile, "write the final outer profile (z, r in m) as CSV");
-    std::string out_nodes;
     app.add_option("--nodes", out_nodes,
                    "write every node's grid index (i radial, j axial) and final r, z (m) as CSV");
     int threads = 0;
     app.add_option("--threads", threads, "OpenMP threads (default: the OpenMP default)")
         ->check(CLI::Range(1, 1024));
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0)
+            return app.exit(e); // --help, --version
+        std::fprintf(stderr, "r3d-axisym: %s\nRun 'r3d-axisym --help' for usage.\n", e.what());
+        return 2;
+    }
 #ifdef _OPENMP
     if (threads > 0)
         omp_set_num_threads(threads);
@@ -60,7 +70,13 @@ int main(int argc, char** argv) {
         const auto scene = r3d::axisym::read_scene(scene_path);
         const std::clock_t c0 = std::clock();
         const auto w0 = std::chrono::steady_clock::now();
-        const auto res = r3d::axisym::run(scene);
+        std::function<void(long, double, double)> progress;
+        if (verbose > 0)
+            progress = [](long cycle, double t, double dt) {
+                std::fprintf(stderr, "r3d-axisym: cycle %ld, t = %.4e s, dt = %.3e s\n", cycle, t,
+                             dt);
+            };
+        const auto res = r3d::axisym::run(scene, progress);
         const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -95,11 +111,10 @@ int main(int argc, char** argv) {
         if (!out_json.empty())
             write_atomically(out_json, json);
         std::cout << json;
-    } catch (const r3d::yaml::InputError& e) {
-        std::cerr << "r3d-axisym: " << e.what() << "\n";
-        return 2;
     } catch (const std::exception& e) {
-        std::cerr << "r3d-axisym: " << e.what() << "\n";
+        // Bad input (the message names the file, line, field and value) or a blow-up (the
+        // element, its position and the time): exit 1, as every program of the project.
+        std::fprintf(stderr, "r3d-axisym: error: %s\n", e.what());
         return 1;
     }
     return 0;
