@@ -193,10 +193,66 @@ void eos(const Material& m, double rho, double e, double& p, double& c2) {
     c2 = std::max(dPdmu / m.rho0 + p / (rho * rho) * m.rho0 * gam, 1e-6 * m.C0 * m.C0);
 }
 
+namespace {
+/// The multiplicative (hyperelastic) J2 update at one Gauss point (Simo 1992's algorithm in
+/// principal logarithmic strains): the step's deformation gradient f = dx_{n+1}/dx_n from the
+/// nodal positions at t (`go`, the Gauss point at t) and t + dt, b_e trial = f b_e f^T, its
+/// principal stretches, the Kirchhoff deviator 2G dev(ln V_e) returned to the flow surface, b_e
+/// rebuilt, and the Cauchy deviator tau_dev / J into s (J = V / V0 of the element: the volume
+/// and the pressure stay the element's, as in the hypoelastic update). Adds the step's
+/// deviatoric work (the mean of the old and new deviators on the rate Dd) to dev_work and
+/// returns the plastic strain increment.
+double hyperelastic_update(const Material& m, const Point& go, const std::array<int, 4>& c,
+                           const std::vector<double>& r, const std::vector<double>& z,
+                           const std::vector<double>& rn, const std::vector<double>& zn,
+                           std::array<double, 4>& b, std::array<double, 4>& s, double ep,
+                           double rate, double T, double J, double& dev_work, double dt,
+                           const std::array<double, 4>& Dd, double weight) {
+    double urr = 0.0, urz = 0.0, uzr = 0.0, uzz = 0.0, ur = 0.0;
+    for (int a = 0; a < 4; ++a) {
+        const double dr = rn[c[a]] - r[c[a]], dz = zn[c[a]] - z[c[a]];
+        urr += dr * go.dNdr[a];
+        urz += dr * go.dNdz[a];
+        uzr += dz * go.dNdr[a];
+        uzz += dz * go.dNdz[a];
+        ur += dr * go.N[a];
+    }
+    const double f11 = 1.0 + urr, f12 = urz, f21 = uzr, f22 = 1.0 + uzz, ftt = 1.0 + ur / go.r;
+    const double t11 = f11 * b[0] + f12 * b[3], t12 = f11 * b[3] + f12 * b[1];
+    const double t21 = f21 * b[0] + f22 * b[3], t22 = f21 * b[3] + f22 * b[1];
+    const double Brr = t11 * f11 + t12 * f12, Brz = t11 * f21 + t12 * f22;
+    const double Bzz = t21 * f21 + t22 * f22, Btt = ftt * ftt * b[2];
+    const double mean = 0.5 * (Brr + Bzz), half = 0.5 * (Brr - Bzz);
+    const double d = std::sqrt(half * half + Brz * Brz);
+    const double l1 = mean + d, l2 = mean - d;
+    const double phi = 0.5 * std::atan2(2.0 * Brz, Brr - Bzz);
+    const double cp = std::cos(phi), sp = std::sin(phi);
+    const std::array<double, 3> eps = {0.5 * std::log(l1), 0.5 * std::log(l2), 0.5 * std::log(Btt)};
+    const double ev3 = (eps[0] + eps[1] + eps[2]) / 3.0;
+    std::array<double, 4> tau = {2.0 * m.G * (eps[0] - ev3), 2.0 * m.G * (eps[1] - ev3),
+                                 2.0 * m.G * (eps[2] - ev3), 0.0};
+    const double dep = radial_return(m, tau, ep, rate, T);
+    const std::array<double, 3> lam = {std::exp(2.0 * (tau[0] / (2.0 * m.G) + ev3)),
+                                       std::exp(2.0 * (tau[1] / (2.0 * m.G) + ev3)),
+                                       std::exp(2.0 * (tau[2] / (2.0 * m.G) + ev3))};
+    b = {cp * cp * lam[0] + sp * sp * lam[1], sp * sp * lam[0] + cp * cp * lam[1], lam[2],
+         cp * sp * (lam[0] - lam[1])};
+    const std::array<double, 4> snew = {(cp * cp * tau[0] + sp * sp * tau[1]) / J,
+                                        (sp * sp * tau[0] + cp * cp * tau[1]) / J, tau[2] / J,
+                                        cp * sp * (tau[0] - tau[1]) / J};
+    std::array<double, 4> savg;
+    for (int k = 0; k < 4; ++k)
+        savg[k] = 0.5 * (s[k] + snew[k]);
+    dev_work += ddot(savg, Dd) * dt * weight;
+    s = snew;
+    return dep;
+}
+} // namespace
+
 Scene read_scene(const std::string& path) {
     using r3d::yaml::Range;
     const auto root = r3d::yaml::Node::load_file(path);
-    root.expect_keys({"bar", "end_time", "courant", "viscosity", "material"});
+    root.expect_keys({"bar", "end_time", "courant", "viscosity", "kinematics", "material"});
     Scene s;
     s.file = path;
     const auto bar = root["bar"];
@@ -209,6 +265,8 @@ Scene read_scene(const std::string& path) {
     if (s.cells_axial == 0)
         s.cells_axial = std::max(1, static_cast<int>(std::lround(s.L0 / s.R0 * s.cells_radial)));
     s.end_time = root.number("end_time", Range::positive());
+    s.hyperelastic = root.choice_or("kinematics", "hypoelastic", {"hypoelastic", "hyperelastic"}) ==
+                     "hyperelastic";
     s.courant = root.number_or("courant", 0.5, {0.0, 1.0, true, false});
     if (auto v = root.optional("viscosity")) {
         v->expect_keys({"linear", "quadratic"});
@@ -278,6 +336,11 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
     std::vector<double> V(ne), me(ne), p(ne, 0.0), q(ne, 0.0), e_int(ne, 0.0), c2(ne, 0.0);
     std::vector<std::array<std::array<double, 4>, 4>> s(ne); // deviator per Gauss point
     std::vector<std::array<double, 4>> ep(ne), T(ne);
+    // The elastic left Cauchy-Green tensor (rr, zz, tt, rz) per Gauss point (hyperelastic only).
+    std::vector<std::array<std::array<double, 4>, 4>> be(sc.hyperelastic ? ne : 0);
+    for (auto& b : be)
+        for (auto& bg : b)
+            bg = {1.0, 1.0, 1.0, 0.0};
     for (int e = 0; e < ne; ++e) {
         const Quad x = quad(e, r, z);
         V[e] = volume_per_radian(x);
@@ -407,6 +470,7 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
         for (int e = 0; e < ne; ++e) {
             const Quad xh = quad(e, rh, zh), xn = quad(e, rn, zn);
             std::array<Point, 4> gh;
+            const std::array<Point, 4> gold = gpts[e]; // at t, for the step's deformation gradient
             for (int g = 0; g < 4; ++g) {
                 gh[g] = gauss_point(xh, g);
                 gpts[e][g] = gauss_point(xn, g);
@@ -438,6 +502,24 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
                 const double hw = 0.25 * (Lrz - Lzr) * dt, den = 1.0 / (1.0 + hw * hw);
                 const double c = (1.0 - hw * hw) * den, sn = 2.0 * hw * den;
                 auto& sg = s[e][g];
+                const double rate = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+                if (sc.hyperelastic) {
+                    const double dep = hyperelastic_update(
+                        m, gold[g], conn[e], r, z, rn, zn, be[e][g], sg, ep[e][g], rate, T[e][g],
+                        Vn * m.rho0 / me[e], dev_work, dt, Dd, gp.r * gp.detJ);
+                    if (dep > 0.0) {
+                        // Kirchhoff flow stress x dep per reference volume: the heating per
+                        // mass is the same as the hypoelastic update's Y dep / rho.
+                        const double Yk = flow_stress(m, ep[e][g] + dep, rate, T[e][g]);
+                        const double J = Vn * m.rho0 / me[e];
+                        plastic[e] += Yk * dep * gp.r * gp.detJ / J;
+                        if (m.cv > 0.0)
+                            T[e][g] += beta * Yk * dep / (m.rho0 * m.cv);
+                        ep[e][g] += dep;
+                        eps_max[e] = std::max(eps_max[e], ep[e][g]);
+                    }
+                    continue;
+                }
                 const double a11 = sg[0], a22 = sg[1], a12 = sg[3];
                 const std::array<double, 4> sr = {c * c * a11 + 2.0 * c * sn * a12 + sn * sn * a22,
                                                   sn * sn * a11 - 2.0 * c * sn * a12 + c * c * a22,
@@ -446,7 +528,6 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
                 std::array<double, 4> st = sr;
                 for (int k = 0; k < 4; ++k)
                     st[k] += 2.0 * m.G * Dd[k] * dt;
-                const double rate = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
                 const double dep = radial_return(m, st, ep[e][g], rate, T[e][g]);
                 if (dep > 0.0) {
                     const double Y = std::sqrt(1.5 * ddot(st, st));

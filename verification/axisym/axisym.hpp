@@ -39,6 +39,9 @@ struct Scene {
     double end_time = 0.0;                 ///< s
     double courant = 0.5;
     double q_linear = 0.06, q_quadratic = 1.5; ///< bulk viscosity coefficients
+    /// false: the hypoelastic Jaumann update (the 3D solver's); true: the multiplicative
+    /// hyperelastic J2 update in logarithmic principal strains (Simo 1992's algorithm).
+    bool hyperelastic = false;
     Material material;
 };
 

@@ -224,9 +224,8 @@ TEST(Axisym, ElasticRodReboundsAfterTheBarWaveTime) {
     EXPECT_EQ(res.max_eps_p, 0.0);
 }
 
-// The 227 m/s J2 bar at 4 cells across: the energy balances with the plastic work, which takes
-// nearly all of the kinetic energy, and the bar's final shape is near the benchmark's.
-TEST(Axisym, PlasticBarBalancesItsEnergy) {
+namespace {
+ax::Scene j2_bar() {
     ax::Scene s;
     s.file = "j2";
     s.R0 = 0.0032;
@@ -236,11 +235,44 @@ TEST(Axisym, PlasticBarBalancesItsEnergy) {
     s.cells_axial = 40;
     s.end_time = 8.0e-5;
     s.material = j2_copper();
-    const auto res = ax::run(s);
+    return s;
+}
+} // namespace
+
+// The 227 m/s J2 bar at 4 cells across: the energy balances with the plastic work, which takes
+// nearly all of the kinetic energy, and the bar's final shape is near the benchmark's.
+TEST(Axisym, PlasticBarBalancesItsEnergy) {
+    const auto res = ax::run(j2_bar());
     const double balance = (res.kinetic + res.internal + res.wall_work) / res.kinetic0 - 1.0;
     EXPECT_NEAR(balance, 0.0, 3e-3);
     EXPECT_GT(res.plastic_work / res.kinetic0, 0.95);
     EXPECT_LE(res.plastic_work, res.internal);
     EXPECT_NEAR(res.length, 0.02143, 0.02 * 0.02143);
     EXPECT_NEAR(res.face_radius, 0.00722, 0.05 * 0.00722);
+}
+
+// The multiplicative (hyperelastic) update: an elastic rod rebounds as with the hypoelastic one
+// (elastic strains of 3e-3: the two agree to second order in them), and the plastic bar, whose
+// elastic strains stay below 1e-2 while it flows to eps_p ~ 4, ends within 0.3 % of the
+// hypoelastic bar's radius and length (measured at 8 cells: -0.06 % and +0.05 %) with its
+// energy balanced.
+TEST(Axisym, HyperelasticUpdateAgreesWithTheHypoelasticOne) {
+    ax::Scene e = rod(4);
+    const auto hypo_e = ax::run(e);
+    e.hyperelastic = true;
+    const auto hyper_e = ax::run(e);
+    EXPECT_NEAR(hyper_e.velocity_z, hypo_e.velocity_z, 1e-3 * e.velocity);
+    EXPECT_NEAR(hyper_e.contact_end, hypo_e.contact_end, 1e-2 * hypo_e.contact_end);
+
+    ax::Scene p = j2_bar();
+    const auto hypo = ax::run(p);
+    p.hyperelastic = true;
+    const auto hyper = ax::run(p);
+    EXPECT_NEAR(hyper.face_radius / hypo.face_radius, 1.0, 3e-3);
+    EXPECT_NEAR(hyper.length / hypo.length, 1.0, 3e-3);
+    EXPECT_NE(hyper.face_radius, hypo.face_radius); // the update did run
+    const double balance =
+        (hyper.kinetic + hyper.internal + hyper.wall_work) / hyper.kinetic0 - 1.0;
+    EXPECT_NEAR(balance, 0.0, 3e-3);
+    EXPECT_GT(hyper.plastic_work / hyper.kinetic0, 0.95);
 }
