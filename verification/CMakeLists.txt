@@ -53,6 +53,10 @@ set_tests_properties(verification_report_cost_table PROPERTIES LABELS unit)
 add_test(NAME verification_spectral_limit
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spectral.py)
 set_tests_properties(verification_spectral_limit PROPERTIES LABELS unit)
+# taylor_j2_227's code-to-code records against the axisymmetric series' Richardson value.
+add_test(NAME verification_taylor_j2_227_against_axisym
+         COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cases/taylor_j2_227/test_against_axisym.py)
+set_tests_properties(verification_taylor_j2_227_against_axisym PROPERTIES LABELS unit)
 # taylor_cu's profile comparison against identities (on the profile, moved out, cut short).
 add_test(NAME verification_taylor_cu_profile_errors
          COMMAND ${R3D_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cases/taylor_cu/test_profile_errors.py)

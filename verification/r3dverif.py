@@ -112,6 +112,30 @@ class RunError(RuntimeError):
     """A binary failed (non-zero exit, missing output); the message carries its stderr tail."""
 
 
+def richardson(hs, fs):
+    """Extrapolated value and observed order from three (h, f), h decreasing (generalised
+    Richardson with unequal ratios, order by bisection); None when not monotone."""
+    (h1, h2, h3), (f1, f2, f3) = hs, fs
+    d21, d32 = f2 - f1, f3 - f2
+    if d21 == 0 or d32 == 0 or (d21 > 0) != (d32 > 0):
+        return None
+
+    def g(p):
+        return (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p) - d21 / d32
+
+    lo, hi = 0.05, 8.0
+    if g(lo) * g(hi) > 0:
+        return None
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if g(lo) * g(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    p = 0.5 * (lo + hi)
+    return f3 + d32 * h3 ** p / (h2 ** p - h3 ** p), p
+
+
 def json_default(x):
     if isinstance(x, float) and not math.isfinite(x):
         return None

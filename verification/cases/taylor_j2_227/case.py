@@ -98,3 +98,30 @@ def run(ctx, p):
                            "final_length": (length * 1e3, ref_length)},
             "h": h, "cpu_s": cpu + cpu_mesh, "wall_s": wall + wall_mesh, "tets": ntet,
             "cycles": fom.get("cycles")}
+
+
+# The tets against the independent axisymmetric Q1/P0 code's converged solution of the same
+# model (a code-to-code check; the published references stay the goal above).
+AGAINST_AXISYM = {"impact_face_radius": "radius_vs_axisym", "final_length": "length_vs_axisym"}
+
+
+def finalize(records):
+    """With three axisym runs (the full tier), each tet run's radius and length are also compared
+    with the axisym series' Richardson extrapolation: new records `radius_vs_axisym` and
+    `length_vs_axisym` (same values, that reference). Without three, none are added."""
+    for quantity, derived in AGAINST_AXISYM.items():
+        ax = sorted((r for r in records if r["series"] == "axisym Q1/P0"
+                     and r["quantity"] == quantity), key=lambda r: -r["h"])
+        if len(ax) != 3:
+            continue
+        ext = r3dverif.richardson([r["h"] for r in ax], [r["value"] for r in ax])
+        if ext is None:
+            continue
+        for r in [r for r in records if r["quantity"] == quantity
+                  and not r["series"].startswith("axisym")]:
+            d = dict(r, quantity=derived, reference=ext[0], tolerance=None, tol_kind=None,
+                     known_failure=None, gate=None, gate_pass=None,
+                     reference_note=f"axisym Q1/P0 Richardson extrapolation over "
+                                    f"{', '.join(x['run'] for x in ax)} (order {ext[1]:.2f})")
+            d["pass"] = None
+            records.append(d)
