@@ -252,18 +252,31 @@ double hyperelastic_update(const Material& m, const Point& go, const std::array<
 Scene read_scene(const std::string& path) {
     using r3d::yaml::Range;
     const auto root = r3d::yaml::Node::load_file(path);
-    root.expect_keys({"bar", "end_time", "courant", "viscosity", "kinematics", "material"});
+    root.expect_keys(
+        {"bar", "plate", "end_time", "courant", "viscosity", "kinematics", "material"});
     Scene s;
     s.file = path;
-    const auto bar = root["bar"];
-    bar.expect_keys({"R0", "L0", "velocity", "cells_radial", "cells_axial"});
-    s.R0 = bar.number("R0", Range::positive());
-    s.L0 = bar.number("L0", Range::positive());
-    s.velocity = bar.number("velocity", Range::positive());
-    s.cells_radial = static_cast<int>(bar.integer("cells_radial", Range::closed(1, 4096)));
-    s.cells_axial = static_cast<int>(bar.integer_or("cells_axial", 0, Range::closed(0, 65536)));
-    if (s.cells_axial == 0)
-        s.cells_axial = std::max(1, static_cast<int>(std::lround(s.L0 / s.R0 * s.cells_radial)));
+    if (root.has("plate") == root.has("bar"))
+        root.fail("give exactly one of 'bar' (axisymmetric) and 'plate' (uniaxial strain)");
+    if (root.has("plate")) {
+        const auto plate = root["plate"];
+        plate.expect_keys({"L0", "velocity", "cells"});
+        s.uniaxial = true;
+        s.L0 = plate.number("L0", Range::positive());
+        s.velocity = plate.number("velocity", Range::positive());
+        s.cells_axial = static_cast<int>(plate.integer("cells", Range::closed(1, 10000000)));
+    } else {
+        const auto bar = root["bar"];
+        bar.expect_keys({"R0", "L0", "velocity", "cells_radial", "cells_axial"});
+        s.R0 = bar.number("R0", Range::positive());
+        s.L0 = bar.number("L0", Range::positive());
+        s.velocity = bar.number("velocity", Range::positive());
+        s.cells_radial = static_cast<int>(bar.integer("cells_radial", Range::closed(1, 4096)));
+        s.cells_axial = static_cast<int>(bar.integer_or("cells_axial", 0, Range::closed(0, 65536)));
+        if (s.cells_axial == 0)
+            s.cells_axial =
+                std::max(1, static_cast<int>(std::lround(s.L0 / s.R0 * s.cells_radial)));
+    }
     s.end_time = root.number("end_time", Range::positive());
     s.hyperelastic = root.choice_or("kinematics", "hypoelastic", {"hypoelastic", "hyperelastic"}) ==
                      "hyperelastic";
@@ -290,6 +303,14 @@ Scene read_scene(const std::string& path) {
         m.gamma0 = e.number("gamma0", Range::non_negative());
         m.b = e.number_or("b", 0.0, Range::non_negative());
     }
+    if (!mat.has("strength")) {
+        if (!s.uniaxial)
+            mat.fail("missing required field 'strength' (only a plate may be strength-free)");
+        m.hydro = true; // no deviatoric stress
+        m.cv = mat.number_or("cv", 0.0, Range::non_negative());
+        m.T0 = mat.number_or("T0", m.Tr, Range::positive());
+        return s;
+    }
     const auto st = mat["strength"];
     st.expect_keys({"G", "A", "B", "n", "C", "eps_dot0", "m", "Tm", "Tr"});
     m.G = st.number("G", Range::positive());
@@ -307,7 +328,140 @@ Scene read_scene(const std::string& path) {
     return s;
 }
 
+namespace {
+/// The plate in uniaxial strain (README.md, "Plate"): a column of cells along z on the rigid
+/// wall z = 0, free at z = L0, moving at -velocity; the axial stress s_zz - p - q, with s from
+/// the same update and return as the bar's (the lateral deviators -s_zz / 2).
+Result run_uniaxial(const Scene& sc, const std::function<void(long, double, double)>& progress) {
+    const Material& m = sc.material;
+    const int n = sc.cells_axial, nn = n + 1;
+    std::vector<double> z(nn), v(nn, -sc.velocity), mass(nn, 0.0);
+    for (int j = 0; j < nn; ++j)
+        z[j] = sc.L0 * j / n;
+    const double m_cell = m.rho0 * sc.L0 / n;
+    std::vector<double> len(n, sc.L0 / n), p(n, 0.0), q(n, 0.0), e(n, 0.0), c2(n), ep(n, 0.0),
+        T(n, m.T0);
+    std::vector<std::array<double, 4>> s(n, {0.0, 0.0, 0.0, 0.0}); // (lateral, axial, lateral, 0)
+    for (int j = 0; j < n; ++j) {
+        mass[j] += 0.5 * m_cell;
+        mass[j + 1] += 0.5 * m_cell;
+        double p0 = 0.0;
+        eos(m, m.rho0, 0.0, p0, c2[j]);
+    }
+    Result res;
+    res.elements = n;
+    res.nodes = nn;
+    v[0] = 0.0; // the node on the wall (the mirror plane of a symmetric impact) stays
+    for (int j = 0; j < nn; ++j)
+        res.kinetic0 += 0.5 * mass[j] * sc.velocity * sc.velocity;
+    double t = 0.0, dt_prev = 0.0;
+    res.dt_min = std::numeric_limits<double>::infinity();
+    std::vector<double> f(nn);
+    const double G = m.hydro ? 0.0 : m.G;
+    while (t < sc.end_time * (1.0 - 1e-12)) {
+        double dt = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < n; ++j) {
+            const double rho = m_cell / len[j];
+            const double cL = std::sqrt(c2[j] + 4.0 / 3.0 * G / rho);
+            const double a = q[j] > 0.0 ? q[j] / (rho * cL) : 0.0;
+            const double dtj = sc.courant * len[j] / (std::sqrt(cL * cL + a * a) + a);
+            if (dtj < dt) {
+                dt = dtj;
+                res.dt_element = j;
+            }
+        }
+        if (res.cycles == 0)
+            res.dt_first = dt;
+        res.dt_min = std::min(res.dt_min, dt);
+        dt = std::min(dt, sc.end_time - t);
+        for (int j = 0; j < nn; ++j) {
+            const double above = j < n ? s[j][1] - p[j] - q[j] : 0.0;
+            const double below = j > 0 ? s[j - 1][1] - p[j - 1] - q[j - 1] : 0.0;
+            f[j] = above - below;
+        }
+        const double dtv = res.cycles == 0 ? 0.5 * dt : 0.5 * (dt_prev + dt);
+        for (int j = 1; j < nn; ++j)
+            v[j] += dtv * f[j] / mass[j];
+        for (int j = 0; j < nn; ++j)
+            z[j] += dt * v[j];
+        for (int j = 0; j < n; ++j) {
+            const double ln = z[j + 1] - z[j];
+            if (!(ln > 0.0) || !std::isfinite(ln))
+                throw std::runtime_error(fmt::format(
+                    "{}: cell {} inverted (length {:.3e} m) at z = {:.4e} m, t = {:.4e} s", sc.file,
+                    j, ln, z[j], t + dt));
+            const double dV = ln - len[j], lh = 0.5 * (ln + len[j]);
+            const double Dz = (v[j + 1] - v[j]) / lh, rho_n = m_cell / ln;
+            double dev_work = 0.0;
+            if (G > 0.0) {
+                const std::array<double, 4> Dd = {-Dz / 3.0, 2.0 * Dz / 3.0, -Dz / 3.0, 0.0};
+                std::array<double, 4> st = s[j];
+                for (int k = 0; k < 4; ++k)
+                    st[k] += 2.0 * G * Dd[k] * dt;
+                const double rate = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+                const double dep = radial_return(m, st, ep[j], rate, T[j]);
+                if (dep > 0.0) {
+                    const double Y = std::sqrt(1.5 * ddot(st, st));
+                    res.plastic_work += Y * dep * lh;
+                    if (m.cv > 0.0)
+                        T[j] += m.taylor_quinney * Y * dep / (rho_n * m.cv);
+                    ep[j] += dep;
+                    res.max_eps_p = std::max(res.max_eps_p, ep[j]);
+                }
+                for (int k = 0; k < 4; ++k)
+                    dev_work += 0.5 * (s[j][k] + st[k]) * Dd[k] * (k == 3 ? 2.0 : 1.0);
+                dev_work *= dt * lh;
+                s[j] = st;
+            }
+            const double qn =
+                Dz < 0.0 ? rho_n * ln *
+                               (sc.q_quadratic * ln * Dz * Dz - sc.q_linear * std::sqrt(c2[j]) * Dz)
+                         : 0.0;
+            double pn = 0.0, c2n = 0.0;
+            eos(m, rho_n, e[j] + (dev_work - (p[j] + 0.5 * (q[j] + qn)) * dV) / m_cell, pn, c2n);
+            e[j] += (dev_work - (0.5 * (p[j] + pn + q[j] + qn)) * dV) / m_cell;
+            eos(m, rho_n, e[j], pn, c2n);
+            if (!std::isfinite(pn))
+                throw std::runtime_error(fmt::format(
+                    "{}: cell {} pressure {} (non-finite) at z = {:.4e} m, t = {:.4e} s", sc.file,
+                    j, pn, z[j], t + dt));
+            len[j] = ln;
+            p[j] = pn;
+            q[j] = qn;
+            c2[j] = c2n;
+        }
+        t += dt;
+        dt_prev = dt;
+        ++res.cycles;
+        if (progress && res.cycles % 10000 == 0)
+            progress(res.cycles, t, dt);
+    }
+    res.time = t;
+    for (int j = 0; j < nn; ++j)
+        res.kinetic += 0.5 * mass[j] * v[j] * v[j];
+    for (int j = 0; j < n; ++j)
+        res.internal += m_cell * e[j];
+    res.length = z[n] - z[0];
+    res.velocity_z = 0.0;
+    for (int j = 0; j < nn; ++j)
+        res.velocity_z += mass[j] * v[j] / (m.rho0 * sc.L0);
+    res.final_nodes.resize(nn);
+    res.node_velocity.resize(nn);
+    for (int j = 0; j < nn; ++j) {
+        res.final_nodes[j] = {0.0, z[j]};
+        res.node_velocity[j] = {0.0, v[j]};
+    }
+    res.cells.resize(n);
+    for (int j = 0; j < n; ++j)
+        res.cells[j] = {sc.L0 * (j + 0.5) / n, 0.5 * (z[j] + z[j + 1]), p[j],
+                        s[j][1] - p[j] - q[j]};
+    return res;
+}
+} // namespace
+
 Result run(const Scene& sc, const std::function<void(long, double, double)>& progress) {
+    if (sc.uniaxial)
+        return run_uniaxial(sc, progress);
     const Material& m = sc.material;
     const int nr = sc.cells_radial, nz = sc.cells_axial;
     const int nnr = nr + 1, nnz = nz + 1;
@@ -625,8 +779,11 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
     for (int j = 0; j < nnz; ++j)
         res.outer_profile.push_back({z[node(nr, j)], r[node(nr, j)]});
     res.final_nodes.resize(nn);
-    for (int a = 0; a < nn; ++a)
+    res.node_velocity.resize(nn);
+    for (int a = 0; a < nn; ++a) {
         res.final_nodes[a] = {r[a], z[a]};
+        res.node_velocity[a] = {vr[a], vz[a]};
+    }
     // The bulge: the outer surface's largest radius where it crosses 0.2 L0 above the lowest node.
     const double zb = *zmin + 0.2 * sc.L0;
     for (int j = 0; j + 1 < nnz; ++j) {

@@ -29,6 +29,7 @@ struct Material {
     double cv = 0.0;                                  ///< J/(kg K); 0: no heating
     double T0 = 293.0;                                ///< K
     double taylor_quinney = 0.9;                      ///< share of the plastic work that heats
+    bool hydro = false;                               ///< no strength (plates only): no deviator
 };
 
 struct Scene {
@@ -42,6 +43,8 @@ struct Scene {
     /// false: the hypoelastic Jaumann update (the 3D solver's); true: the multiplicative
     /// hyperelastic J2 update in logarithmic principal strains (Simo 1992's algorithm).
     bool hyperelastic = false;
+    /// true: a plate in uniaxial strain (`plate:`), cells_axial cells along z on the wall.
+    bool uniaxial = false;
     Material material;
 };
 
@@ -67,6 +70,10 @@ struct Result {
     int dt_element = -1;      ///< the element that set the last step (i + j nr)
     std::vector<std::array<double, 2>> outer_profile; ///< (z, r) of the outer surface, m
     std::vector<std::array<double, 2>> final_nodes;   ///< final (r, z) of node i + j (nr + 1), m
+    std::vector<std::array<double, 2>> node_velocity; ///< final (v_r, v_z) of the nodes, m/s
+    /// Plates only, per cell: initial centre z0, final centre z (m), EOS pressure, axial stress
+    /// s_zz - p - q (Pa).
+    std::vector<std::array<double, 4>> cells;
 };
 
 /// Runs the bar to end_time. A blow-up (a non-positive Jacobian at a Gauss point, a non-finite

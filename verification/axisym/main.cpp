@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
     app.add_option("--profile", out_profile, "write the final outer profile (z, r in m) as CSV");
     app.add_option("--nodes", out_nodes,
                    "write every node's grid index (i radial, j axial) and final r, z (m) as CSV");
+    std::string out_cells;
+    app.add_option("--cells", out_cells,
+                   "plates: write every cell's initial and final centre z (m), pressure and axial "
+                   "stress (Pa) as CSV");
     int threads = 0;
     app.add_option("--threads", threads, "OpenMP threads (default: the OpenMP default)")
         ->check(CLI::Range(1, 1024));
@@ -68,6 +72,9 @@ int main(int argc, char** argv) {
 #endif
     try {
         const auto scene = r3d::axisym::read_scene(scene_path);
+        if (!out_cells.empty() && !scene.uniaxial)
+            throw std::runtime_error(
+                fmt::format("{}: --cells is for plates (uniaxial strain) only", scene_path));
         const std::clock_t c0 = std::clock();
         const auto w0 = std::chrono::steady_clock::now();
         std::function<void(long, double, double)> progress;
@@ -100,13 +107,21 @@ int main(int argc, char** argv) {
             write_atomically(out_profile, csv);
         }
         if (!out_nodes.empty()) {
-            std::string csv = "i,j,r_m,z_m\n";
-            const int nnr = scene.cells_radial + 1;
+            std::string csv = "i,j,r_m,z_m,vr_m_s,vz_m_s\n";
+            const int nnr = scene.uniaxial ? 1 : scene.cells_radial + 1;
             for (std::size_t a = 0; a < res.final_nodes.size(); ++a)
-                csv += fmt::format("{},{},{:.9g},{:.9g}\n", static_cast<int>(a) % nnr,
-                                   static_cast<int>(a) / nnr, res.final_nodes[a][0],
-                                   res.final_nodes[a][1]);
+                csv += fmt::format("{},{},{:.12g},{:.12g},{:.12g},{:.12g}\n",
+                                   static_cast<int>(a) % nnr, static_cast<int>(a) / nnr,
+                                   res.final_nodes[a][0], res.final_nodes[a][1],
+                                   res.node_velocity[a][0], res.node_velocity[a][1]);
             write_atomically(out_nodes, csv);
+        }
+        if (!out_cells.empty()) {
+            std::string csv = "j,z0_m,z_m,p_Pa,sigma_zz_Pa\n";
+            for (std::size_t j = 0; j < res.cells.size(); ++j)
+                csv += fmt::format("{},{:.12g},{:.12g},{:.12g},{:.12g}\n", j, res.cells[j][0],
+                                   res.cells[j][1], res.cells[j][2], res.cells[j][3]);
+            write_atomically(out_cells, csv);
         }
         if (!out_json.empty())
             write_atomically(out_json, json);

@@ -276,3 +276,89 @@ TEST(Axisym, HyperelasticUpdateAgreesWithTheHypoelasticOne) {
     EXPECT_NEAR(balance, 0.0, 3e-3);
     EXPECT_GT(hyper.plastic_work / hyper.kinetic0, 0.95);
 }
+
+namespace {
+ax::Scene cu_plate(int cells, double end_time) {
+    ax::Scene s;
+    s.file = "plate";
+    s.uniaxial = true;
+    s.L0 = 0.010;
+    s.velocity = 500.0;
+    s.cells_axial = cells;
+    s.end_time = end_time;
+    s.courant = 0.125;
+    s.material.rho0 = 8930.0;
+    s.material.mie_gruneisen = true;
+    s.material.C0 = 3940.0;
+    s.material.S1 = 1.489;
+    s.material.gamma0 = 2.02;
+    s.material.b = 0.47;
+    s.material.hydro = true;
+    return s;
+}
+} // namespace
+
+// The plate (uniaxial strain, strength off) on the wall at up = 500 m/s: the shocked state is
+// the Hugoniot's, P = rho0 (C0 + S1 up) up for the Steinberg form's linear Us(up), at rest in
+// this frame; the shock stands where Us t puts it; the energy balances to the step's second
+// order (measured 1.1e-4 at Courant 0.125).
+TEST(Axisym, PlateShockIsTheHugoniotState) {
+    const double up = 500.0, Us = 3940.0 + 1.489 * up, t = 1.2808e-6;
+    const auto s = cu_plate(2000, t);
+    const auto res = ax::run(s);
+    const double P = 8930.0 * Us * up, Xs = Us * res.time;
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& c : res.cells)
+        if (c[0] > 0.15 * Xs && c[0] < 0.75 * Xs) {
+            sum += c[2];
+            ++n;
+        }
+    ASSERT_GT(n, 100);
+    EXPECT_NEAR(sum / n, P, 2e-4 * P);
+    // The shock: where v crosses -up/2 (nodes at the initial spacing L0 / cells).
+    const double h = s.L0 / s.cells_axial;
+    double x_cross = -1.0;
+    for (std::size_t j = 0; j + 1 < res.node_velocity.size(); ++j) {
+        const double a = res.node_velocity[j][1], b = res.node_velocity[j + 1][1];
+        if (a > -0.5 * up && b <= -0.5 * up)
+            x_cross = h * (static_cast<double>(j) + (a + 0.5 * up) / (a - b));
+    }
+    EXPECT_NEAR(x_cross, Xs, 3.0 * h);
+    const double wall_node = 0.5 * (8930.0 * h) * 0.5 * up * up; // its kinetic energy at t = 0
+    EXPECT_NEAR((res.kinetic + res.internal) / (res.kinetic0 - wall_node), 1.0, 3e-4);
+}
+
+// A perfectly plastic plate (linear EOS p = K ln(rho/rho0)) at 50 m/s: the elastic precursor's
+// axial stress is the Hugoniot elastic limit (K + 4G/3) Y0 / (2G), exact in logarithmic strain
+// for the hypoelastic update, and it runs at c_L = sqrt((K + 4G/3) / rho0).
+TEST(Axisym, PlatePrecursorIsTheHugoniotElasticLimit) {
+    ax::Scene s;
+    s.file = "hel";
+    s.uniaxial = true;
+    s.L0 = 0.020;
+    s.velocity = 50.0;
+    s.cells_axial = 2000;
+    s.courant = 0.25;
+    s.material.rho0 = 2703.0;
+    s.material.K = 7.6e10;
+    s.material.G = 2.76e10;
+    s.material.A = 2.9e8; // Y0, no hardening
+    const double cL = std::sqrt((s.material.K + 4.0 / 3.0 * s.material.G) / s.material.rho0);
+    s.end_time = 0.9 * s.L0 / cL;
+    const auto res = ax::run(s);
+    const double hel =
+        (s.material.K + 4.0 / 3.0 * s.material.G) * s.material.A / (2.0 * s.material.G);
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& c : res.cells) {
+        const double xi = c[0] / (cL * res.time);
+        if (xi > 0.90 && xi < 0.94) {
+            sum += -c[3];
+            ++n;
+        }
+    }
+    ASSERT_GT(n, 20);
+    EXPECT_NEAR(sum / n, hel, 3e-3 * hel);
+    EXPECT_GT(res.max_eps_p, 0.0); // the plastic wave behind it
+}
