@@ -289,10 +289,11 @@ def write_report(path, tier, threads, records, orders, total_s, source="not reco
         for q, why in notes.items():
             lines += ["", f"¹ {q}: {why}"]
         if any(r.get("reference_note") for r in rs):
-            lines += ["", "ᴿ no theory: the reference is the Richardson extrapolation of the "
-                      "series' three resolutions, or its finest run where the three are not "
-                      "monotone (which, and the observed order: `reference_note` in "
-                      "`results.json`)"]
+            lines += ["", "ᴿ a computed reference, not a published one: a Richardson "
+                      "extrapolation over a series' three resolutions (or its finest run where "
+                      "the three are not monotone), or a reference solver's run "
+                      "(verification/axisym); which, with the observed order or the solver's "
+                      "resolution: `reference_note` in `results.json`"]
         os_ = [o for o in orders if o["case"] == case]
         if os_:
             lines += ["", "| quantity | series | from → to | observed order | min | pass |",

@@ -42,6 +42,16 @@ RUNS["quick"] += [{"material": "Al6061", "velocity": 200.0, "cells": n, "hel": T
                   for n in (100, 200, 400, 800)]
 RUNS["full"] += [{"material": m, "velocity": 200.0, "cells": n, "hel": True}
                  for m in ("Al6061", "Cu") for n in (100, 200, 400, 800, 1600)]
+# The release: the same symmetric impact later, at RELEASE_TIME * LENGTH / Us, when the shock
+# has reflected from the target's free back face and the release fan has run half way back;
+# the whole profile against the 1D plate of r3d-axisym (verification/axisym) at REF_FACTOR times
+# the cells (at least REF_MIN), Courant REF_COURANT, at the 3D run's own final time.
+RELEASE_TIME = 1.5
+REF_FACTOR, REF_MIN, REF_COURANT = 10, 2000, 0.2
+RUNS["quick"] += [{"material": "Cu", "velocity": 1000.0, "cells": n, "release": True}
+                  for n in (50, 100, 200, 400)]
+RUNS["full"] += [{"material": m, "velocity": 1000.0, "cells": n, "release": True}
+                 for m in ("Cu", "Al6061") for n in (50, 100, 200, 400, 800, 1600)]
 
 
 def target_of(p):
@@ -49,6 +59,8 @@ def target_of(p):
 
 
 def run_name(p):
+    if p.get("release"):
+        return f"{p['material']}_{p['velocity']:g}ms_release_N{p['cells']}"
     if p.get("hel"):
         return f"{p['material']}_{p['velocity']:g}ms_HEL_N{p['cells']}"
     if target_of(p) != p["material"]:
@@ -57,6 +69,8 @@ def run_name(p):
 
 
 def series_name(p):
+    if p.get("release"):
+        return f"{p['material']} {p['velocity']:g} m/s release"
     if p.get("hel"):
         return f"{p['material']} {p['velocity']:g} m/s perfectly plastic (HEL)"
     if target_of(p) != p["material"]:
@@ -116,7 +130,69 @@ def run_hel(ctx, p):
             "cycles": fom.get("cycles")}
 
 
+def plate_reference(ctx, material, velocity, cells, end_time):
+    """The 1D plate of r3d-axisym for this symmetric impact (strength off, the file's Steinberg
+    constants): (node X0, node lab-frame velocity, cell X0, cell pressure) at end_time."""
+    with open(r3dverif.ROOT / "eos_lab/materials" / f"{material}.yaml") as f:
+        mat = yaml.safe_load(f)
+    mg = {k: mat["mie_gruneisen"][k]["value"] for k in ("C0", "S1", "S2", "S3", "gamma0", "b")}
+    if mg["S2"] != 0 or mg["S3"] != 0:
+        raise r3dverif.RunError(f"{material}: the 1D plate has no S2, S3 terms")
+    rho0 = mat["ambient"]["rho0"]["value"]
+    text = (f"plate: {{L0: {LENGTH:.17g}, velocity: {velocity / 2:.17g}, cells: {cells}}}\n"
+            f"end_time: {end_time:.17g}\ncourant: {REF_COURANT}\n"
+            f"material:\n  rho0: {rho0:.17g}\n"
+            f"  eos: {{type: mie_gruneisen, C0: {mg['C0']:.17g}, S1: {mg['S1']:.17g}, "
+            f"gamma0: {mg['gamma0']:.17g}, b: {mg['b']:.17g}}}\n")
+    scene = ctx.run_dir / "plate_reference.yaml"
+    scene.write_text(text)
+    nodes, cells_csv = ctx.run_dir / "reference_nodes.csv", ctx.run_dir / "reference_cells.csv"
+    _, cpu, _ = ctx.call(["r3d-axisym", scene, "--threads", 1, "--nodes", nodes,
+                          "--cells", cells_csv])
+    n = np.loadtxt(nodes, delimiter=",", skiprows=1)
+    c = np.loadtxt(cells_csv, delimiter=",", skiprows=1)
+    X0 = np.linspace(0.0, LENGTH, len(n))
+    return X0, n[:, 5] + velocity / 2, c[:, 1], c[:, 3], cpu
+
+
+def run_release(ctx, p):
+    V = p["velocity"]
+    Us = ctx.impact(p["material"], p["material"], V)["target"]["Us"]
+    h = LENGTH / p["cells"]
+    scene = ctx.write_scene(HERE / "scene.yaml.in", material=p["material"],
+                            velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
+                            length=f"{LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
+                            end_time=f"{RELEASE_TIME * LENGTH / Us:.17g}", strength="none")
+    out, cpu, wall, fom = ctx.solve(scene)
+    mesh, frames = r3dverif.read_frames(out / "results.h5")
+    X = frames[0]["position"][:, 0]
+    last = frames[-1]
+    u = last["velocity"][:, 0] + V / 2  # lab frame
+    Xe = X[mesh["connectivity"]].mean(axis=1)
+    Pe = last["pressure"]
+    # cpu_s is the 3D run's own cost; the reference's is in the record's note.
+    ref_cells = max(REF_MIN, REF_FACTOR * p["cells"])
+    Xr, ur, Xc, Pr, cpu_ref = plate_reference(ctx, p["material"], V,
+                                              ref_cells, last["time"])
+    tgt, te = X > 0.0, Xe > 0.0
+    u_ref = np.interp(X[tgt], Xr, ur)
+    P_ref = np.interp(Xe[te], Xc, Pr)
+    # L1 norms over the target relative to the reference profile's own L1 norm.
+    L1_up = float(np.abs(u[tgt] - u_ref).mean() / np.abs(u_ref).mean())
+    L1_P = float(np.abs(Pe[te] - P_ref).mean() / np.abs(P_ref).mean())
+    back = X >= LENGTH * (1.0 - 1e-9)
+    energy_error = r3dverif.read_energy(out / "energy.jsonl")[-1]["total_error_rel"]
+    return {"quantities": {"L1_up_release": (L1_up, 0.0), "L1_P_release": (L1_P, 0.0),
+                           "free_surface_velocity": (float(u[back].mean()), float(ur[-1])),
+                           "energy_error": (energy_error, 0.0)},
+            "h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
+            "cycles": fom.get("cycles"),
+            "reference_note": f"r3d-axisym plate, {ref_cells} cells, {cpu_ref:.1f} s of CPU"}
+
+
 def run(ctx, p):
+    if p.get("release"):
+        return run_release(ctx, p)
     if p.get("hel"):
         return run_hel(ctx, p)
     V = p["velocity"]
