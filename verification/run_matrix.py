@@ -137,6 +137,10 @@ def check_case(case, records):
 
 
 def make_record(case, run, series, quantity, value, reference, res):
+    # A run's reference_note may be one note for all its quantities or a dict per quantity.
+    note = res.get("reference_note")
+    if isinstance(note, dict):
+        note = note.get(quantity)
     err = value - reference
     # A norm is reported with reference 0; its rel. error is the (dimensionless) norm.
     rel = err / abs(reference) if reference != 0 else err
@@ -145,7 +149,7 @@ def make_record(case, run, series, quantity, value, reference, res):
             "cpu_s": res["cpu_s"], "wall_s": res.get("wall_s"), "tets": res.get("tets"),
             "cycles": res.get("cycles"), "tolerance": None, "pass": None, "known_failure": None,
             "gate": None, "gate_pass": None, "tol_kind": None,
-            "reference_note": res.get("reference_note")}
+            "reference_note": note}
 
 
 def compare_results(other_path, results, threads, report):

@@ -47,6 +47,13 @@ RUNS["full"] += [{"material": m, "velocity": 200.0, "cells": n, "hel": True}
 # the whole profile against the 1D plate of r3d-axisym (verification/axisym) at REF_FACTOR times
 # the cells (at least REF_MIN), Courant REF_COURANT, at the 3D run's own final time.
 RELEASE_TIME = 1.5
+# The precursor with the Steinberg EOS (perfectly plastic) against the 1D plate. Not with
+# Johnson-Cook: its rate term makes the precursor follow the numerical rise time (README.md).
+RUNS["quick"] += [{"material": "Al6061", "velocity": 200.0, "cells": n, "hel": True,
+                   "strength": "perfectly_plastic"} for n in (100, 200, 400, 800)]
+RUNS["full"] += [{"material": m, "velocity": 200.0, "cells": n, "hel": True,
+                  "strength": "perfectly_plastic"}
+                 for m in ("Al6061", "Cu") for n in (100, 200, 400, 800, 1600)]
 REF_FACTOR, REF_MIN, REF_COURANT = 10, 2000, 0.2
 RUNS["quick"] += [{"material": "Cu", "velocity": 1000.0, "cells": n, "release": True}
                   for n in (50, 100, 200, 400)]
@@ -61,6 +68,8 @@ def target_of(p):
 def run_name(p):
     if p.get("release"):
         return f"{p['material']}_{p['velocity']:g}ms_release_N{p['cells']}"
+    if p.get("hel") and "strength" in p:
+        return f"{p['material']}_{p['velocity']:g}ms_HEL_MG_N{p['cells']}"
     if p.get("hel"):
         return f"{p['material']}_{p['velocity']:g}ms_HEL_N{p['cells']}"
     if target_of(p) != p["material"]:
@@ -71,6 +80,8 @@ def run_name(p):
 def series_name(p):
     if p.get("release"):
         return f"{p['material']} {p['velocity']:g} m/s release"
+    if p.get("hel") and "strength" in p:
+        return f"{p['material']} {p['velocity']:g} m/s Mie-Grueneisen perfectly plastic (HEL, 1D plate)"
     if p.get("hel"):
         return f"{p['material']} {p['velocity']:g} m/s perfectly plastic (HEL)"
     if target_of(p) != p["material"]:
@@ -98,7 +109,10 @@ def hel_reference(material):
             "cL": math.sqrt((K + 4.0 * G / 3.0) / rho0)}
 
 
-def run_hel(ctx, p):
+def run_hel_plate(ctx, p):
+    """The precursor with the Steinberg EOS (perfectly plastic) against the 1D plate at
+    REF_FACTOR times the cells: the same window of xi = X / (c_L t) in both, c_L of the
+    linear-EOS reference (the window lies inside either precursor's plateau)."""
     V = p["velocity"]
     ref = hel_reference(p["material"])
     t = HEL_FRACTION * HEL_LENGTH / ref["cL"]
@@ -106,7 +120,43 @@ def run_hel(ctx, p):
     scene = ctx.write_scene(HERE / "scene_hel.yaml.in", material=p["material"],
                             velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
                             length=f"{HEL_LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
-                            end_time=f"{t:.17g}")
+                            end_time=f"{t:.17g}", eos="mie_gruneisen", strength=p["strength"])
+    out, cpu, wall, fom = ctx.solve(scene)
+    mesh, frames = r3dverif.read_frames(out / "results.h5")
+    X = frames[0]["position"][:, 0]
+    Xe = X[mesh["connectivity"]].mean(axis=1)
+    last = frames[-1]
+    t = last["time"]
+    sx = last["pressure"] + 2.0 / 3.0 * last["von_mises"]
+    u = last["velocity"][:, 0] + V / 2
+    ref_cells = max(REF_MIN, REF_FACTOR * p["cells"])
+    Xr, ur, Xc, _, sr, cpu_ref = plate_reference(ctx, p["material"], V, ref_cells, t,
+                                                 strength=p["strength"], length=HEL_LENGTH)
+    win = lambda x: (x / (ref["cL"] * t) > HEL_WINDOW[0]) & (x / (ref["cL"] * t) < HEL_WINDOW[1])
+    we, wn, wc, wr = win(Xe), win(X), win(Xc), win(Xr)
+    if not (we.any() and wn.any() and wc.any() and wr.any()):
+        raise r3dverif.RunError("no element in the precursor window")
+    energy_error = r3dverif.read_energy(out / "energy.jsonl")[-1]["total_error_rel"]
+    return {"quantities": {"precursor_sigma_x": (float(sx[we].mean()), float(-sr[wc].mean())),
+                           "precursor_up": (float(u[wn].mean()), float(ur[wr].mean())),
+                           "energy_error": (energy_error, 0.0)},
+            "h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
+            "cycles": fom.get("cycles"),
+            "reference_note": {q: f"r3d-axisym plate, {ref_cells} cells, {cpu_ref:.1f} s of CPU"
+                               for q in ("precursor_sigma_x", "precursor_up")}}
+
+
+def run_hel(ctx, p):
+    if "strength" in p:
+        return run_hel_plate(ctx, p)
+    V = p["velocity"]
+    ref = hel_reference(p["material"])
+    t = HEL_FRACTION * HEL_LENGTH / ref["cL"]
+    h = HEL_LENGTH / p["cells"]
+    scene = ctx.write_scene(HERE / "scene_hel.yaml.in", material=p["material"],
+                            velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
+                            length=f"{HEL_LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
+                            end_time=f"{t:.17g}", eos="linear", strength="perfectly_plastic")
     out, cpu, wall, fom = ctx.solve(scene)
     mesh, frames = r3dverif.read_frames(out / "results.h5")
     X = frames[0]["position"][:, 0]
@@ -130,20 +180,35 @@ def run_hel(ctx, p):
             "cycles": fom.get("cycles")}
 
 
-def plate_reference(ctx, material, velocity, cells, end_time):
-    """The 1D plate of r3d-axisym for this symmetric impact (strength off, the file's Steinberg
-    constants): (node X0, node lab-frame velocity, cell X0, cell pressure) at end_time."""
+def plate_material(material, eos="mie_gruneisen", strength="none"):
+    """The `material:` block of an r3d-axisym plate with the constants of
+    eos_lab/materials/<material>.yaml: the Steinberg EOS, no strength or perfectly plastic (G0,
+    Y0)."""
     with open(r3dverif.ROOT / "eos_lab/materials" / f"{material}.yaml") as f:
         mat = yaml.safe_load(f)
-    mg = {k: mat["mie_gruneisen"][k]["value"] for k in ("C0", "S1", "S2", "S3", "gamma0", "b")}
+    v = lambda block, key: block[key]["value"]
+    mg = {k: v(mat["mie_gruneisen"], k) for k in ("C0", "S1", "S2", "S3", "gamma0", "b")}
     if mg["S2"] != 0 or mg["S3"] != 0:
         raise r3dverif.RunError(f"{material}: the 1D plate has no S2, S3 terms")
-    rho0 = mat["ambient"]["rho0"]["value"]
-    text = (f"plate: {{L0: {LENGTH:.17g}, velocity: {velocity / 2:.17g}, cells: {cells}}}\n"
-            f"end_time: {end_time:.17g}\ncourant: {REF_COURANT}\n"
-            f"material:\n  rho0: {rho0:.17g}\n"
+    if eos != "mie_gruneisen":
+        raise r3dverif.RunError(f"plate_material: eos {eos!r} is not used here")
+    text = (f"material:\n  rho0: {v(mat['ambient'], 'rho0'):.17g}\n"
             f"  eos: {{type: mie_gruneisen, C0: {mg['C0']:.17g}, S1: {mg['S1']:.17g}, "
             f"gamma0: {mg['gamma0']:.17g}, b: {mg['b']:.17g}}}\n")
+    st = mat["strength"]
+    if strength == "perfectly_plastic":
+        text += f"  strength: {{G: {v(st, 'G0'):.17g}, A: {v(st, 'Y0'):.17g}}}\n"
+    elif strength != "none":
+        raise r3dverif.RunError(f"plate_material: strength {strength!r} is not used here")
+    return text
+
+
+def plate_reference(ctx, material, velocity, cells, end_time, strength="none", length=LENGTH):
+    """The 1D plate of r3d-axisym for this symmetric impact (the file's constants): (node X0,
+    node lab-frame velocity, cell X0, cell pressure, cell axial stress, CPU s) at end_time."""
+    text = (f"plate: {{L0: {length:.17g}, velocity: {velocity / 2:.17g}, cells: {cells}}}\n"
+            f"end_time: {end_time:.17g}\ncourant: {REF_COURANT}\n"
+            + plate_material(material, strength=strength))
     scene = ctx.run_dir / "plate_reference.yaml"
     scene.write_text(text)
     nodes, cells_csv = ctx.run_dir / "reference_nodes.csv", ctx.run_dir / "reference_cells.csv"
@@ -151,8 +216,8 @@ def plate_reference(ctx, material, velocity, cells, end_time):
                           "--cells", cells_csv])
     n = np.loadtxt(nodes, delimiter=",", skiprows=1)
     c = np.loadtxt(cells_csv, delimiter=",", skiprows=1)
-    X0 = np.linspace(0.0, LENGTH, len(n))
-    return X0, n[:, 5] + velocity / 2, c[:, 1], c[:, 3], cpu
+    X0 = np.linspace(0.0, length, len(n))
+    return X0, n[:, 5] + velocity / 2, c[:, 1], c[:, 3], c[:, 4], cpu
 
 
 def run_release(ctx, p):
@@ -172,8 +237,7 @@ def run_release(ctx, p):
     Pe = last["pressure"]
     # cpu_s is the 3D run's own cost; the reference's is in the record's note.
     ref_cells = max(REF_MIN, REF_FACTOR * p["cells"])
-    Xr, ur, Xc, Pr, cpu_ref = plate_reference(ctx, p["material"], V,
-                                              ref_cells, last["time"])
+    Xr, ur, Xc, Pr, _, cpu_ref = plate_reference(ctx, p["material"], V, ref_cells, last["time"])
     tgt, te = X > 0.0, Xe > 0.0
     u_ref = np.interp(X[tgt], Xr, ur)
     P_ref = np.interp(Xe[te], Xc, Pr)
@@ -187,7 +251,9 @@ def run_release(ctx, p):
                            "energy_error": (energy_error, 0.0)},
             "h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
             "cycles": fom.get("cycles"),
-            "reference_note": f"r3d-axisym plate, {ref_cells} cells, {cpu_ref:.1f} s of CPU"}
+            "reference_note": {q: f"r3d-axisym plate, {ref_cells} cells, {cpu_ref:.1f} s of CPU"
+                               for q in ("L1_up_release", "L1_P_release",
+                                         "free_surface_velocity")}}
 
 
 def run(ctx, p):
