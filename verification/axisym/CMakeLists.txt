@@ -48,3 +48,13 @@ add_test(NAME axisym_missing_file
 set_tests_properties(axisym_negative_density axisym_unknown_field axisym_missing_file
                      axisym_blow_up_is_reported
                      PROPERTIES LABELS unit)
+
+# The examples run and report (the J2 bar at 4 cells: its rim radius is 7.2-7.4 mm).
+add_test(NAME axisym_example_j2_bar
+         COMMAND $<TARGET_FILE:r3d-axisym> ${CMAKE_CURRENT_SOURCE_DIR}/examples/j2_bar.yaml --threads 1)
+set_tests_properties(axisym_example_j2_bar PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "\"face_radius_m\": 0\\.007[234]")
+add_test(NAME axisym_example_cu_plate
+         COMMAND $<TARGET_FILE:r3d-axisym> ${CMAKE_CURRENT_SOURCE_DIR}/examples/cu_plate.yaml --threads 1)
+set_tests_properties(axisym_example_cu_plate PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "\"cycles\": [0-9]+")
