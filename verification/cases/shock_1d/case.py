@@ -109,54 +109,21 @@ def hel_reference(material):
             "cL": math.sqrt((K + 4.0 * G / 3.0) / rho0)}
 
 
-def run_hel_plate(ctx, p):
-    """The precursor with the Steinberg EOS (perfectly plastic) against the 1D plate at
-    REF_FACTOR times the cells: the same window of xi = X / (c_L t) in both, c_L of the
-    linear-EOS reference (the window lies inside either precursor's plateau)."""
-    V = p["velocity"]
-    ref = hel_reference(p["material"])
-    t = HEL_FRACTION * HEL_LENGTH / ref["cL"]
-    h = HEL_LENGTH / p["cells"]
-    scene = ctx.write_scene(HERE / "scene_hel.yaml.in", material=p["material"],
-                            velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
-                            length=f"{HEL_LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
-                            end_time=f"{t:.17g}", eos="mie_gruneisen", strength=p["strength"])
-    out, cpu, wall, fom = ctx.solve(scene)
-    mesh, frames = r3dverif.read_frames(out / "results.h5")
-    X = frames[0]["position"][:, 0]
-    Xe = X[mesh["connectivity"]].mean(axis=1)
-    last = frames[-1]
-    t = last["time"]
-    sx = last["pressure"] + 2.0 / 3.0 * last["von_mises"]
-    u = last["velocity"][:, 0] + V / 2
-    ref_cells = max(REF_MIN, REF_FACTOR * p["cells"])
-    Xr, ur, Xc, _, sr, cpu_ref = plate_reference(ctx, p["material"], V, ref_cells, t,
-                                                 strength=p["strength"], length=HEL_LENGTH)
-    win = lambda x: (x / (ref["cL"] * t) > HEL_WINDOW[0]) & (x / (ref["cL"] * t) < HEL_WINDOW[1])
-    we, wn, wc, wr = win(Xe), win(X), win(Xc), win(Xr)
-    if not (we.any() and wn.any() and wc.any() and wr.any()):
-        raise r3dverif.RunError("no element in the precursor window")
-    energy_error = r3dverif.read_energy(out / "energy.jsonl")[-1]["total_error_rel"]
-    return {"quantities": {"precursor_sigma_x": (float(sx[we].mean()), float(-sr[wc].mean())),
-                           "precursor_up": (float(u[wn].mean()), float(ur[wr].mean())),
-                           "energy_error": (energy_error, 0.0)},
-            "h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
-            "cycles": fom.get("cycles"),
-            "reference_note": {q: f"r3d-axisym plate, {ref_cells} cells, {cpu_ref:.1f} s of CPU"
-                               for q in ("precursor_sigma_x", "precursor_up")}}
-
-
 def run_hel(ctx, p):
-    if "strength" in p:
-        return run_hel_plate(ctx, p)
+    """The precursor window 0.90 < xi < 0.94 of xi = X / (c_L t), c_L of the linear-EOS
+    reference. With the linear EOS (no "strength" key) against the exact HEL; with the Steinberg
+    EOS (p["strength"]) against the 1D plate at REF_FACTOR times the cells, in the same window
+    (it lies inside either precursor's plateau)."""
     V = p["velocity"]
     ref = hel_reference(p["material"])
+    plate = "strength" in p
     t = HEL_FRACTION * HEL_LENGTH / ref["cL"]
     h = HEL_LENGTH / p["cells"]
     scene = ctx.write_scene(HERE / "scene_hel.yaml.in", material=p["material"],
                             velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
                             length=f"{HEL_LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
-                            end_time=f"{t:.17g}", eos="linear", strength="perfectly_plastic")
+                            end_time=f"{t:.17g}", eos="mie_gruneisen" if plate else "linear",
+                            strength=p.get("strength", "perfectly_plastic"))
     out, cpu, wall, fom = ctx.solve(scene)
     mesh, frames = r3dverif.read_frames(out / "results.h5")
     X = frames[0]["position"][:, 0]
@@ -167,17 +134,31 @@ def run_hel(ctx, p):
     # -3/2 s_xx and -sigma_xx = P - s_xx = P + 2/3 sigma_vm (without q, which is 0 in a plateau).
     sx = last["pressure"] + 2.0 / 3.0 * last["von_mises"]
     u = last["velocity"][:, 0] + V / 2  # lab frame: the target at rest ahead of the waves
-    xi_e, xi_n = Xe / (ref["cL"] * t), X / (ref["cL"] * t)
-    we = (xi_e > HEL_WINDOW[0]) & (xi_e < HEL_WINDOW[1])
-    wn = (xi_n > HEL_WINDOW[0]) & (xi_n < HEL_WINDOW[1])
+
+    def win(x):
+        xi = x / (ref["cL"] * t)
+        return (xi > HEL_WINDOW[0]) & (xi < HEL_WINDOW[1])
+
+    we, wn = win(Xe), win(X)
     if not we.any() or not wn.any():
         raise r3dverif.RunError("no element in the precursor window")
+    res = {"h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
+           "cycles": fom.get("cycles")}
+    sigma_ref, up_ref = ref["HEL"], ref["u"]
+    if plate:
+        cells = max(REF_MIN, REF_FACTOR * p["cells"])
+        Xr, ur, Xc, _, sr, cpu_ref = plate_reference(ctx, p["material"], V, cells, t,
+                                                     strength=p["strength"], length=HEL_LENGTH)
+        if not win(Xc).any() or not win(Xr).any():
+            raise r3dverif.RunError("no cell of the 1D plate in the precursor window")
+        sigma_ref, up_ref = float(-sr[win(Xc)].mean()), float(ur[win(Xr)].mean())
+        note = f"r3d-axisym plate, {cells} cells, {cpu_ref:.1f} s of CPU"
+        res["reference_note"] = {q: note for q in ("precursor_sigma_x", "precursor_up")}
     energy_error = r3dverif.read_energy(out / "energy.jsonl")[-1]["total_error_rel"]
-    return {"quantities": {"precursor_sigma_x": (float(sx[we].mean()), ref["HEL"]),
-                           "precursor_up": (float(u[wn].mean()), ref["u"]),
-                           "energy_error": (energy_error, 0.0)},
-            "h": h, "cpu_s": cpu, "wall_s": wall, "tets": int(fom.get("tets", 0)),
-            "cycles": fom.get("cycles")}
+    res["quantities"] = {"precursor_sigma_x": (float(sx[we].mean()), sigma_ref),
+                         "precursor_up": (float(u[wn].mean()), up_ref),
+                         "energy_error": (energy_error, 0.0)}
+    return res
 
 
 def plate_material(material, eos="mie_gruneisen", strength="none"):
@@ -220,15 +201,20 @@ def plate_reference(ctx, material, velocity, cells, end_time, strength="none", l
     return X0, n[:, 5] + velocity / 2, c[:, 1], c[:, 3], c[:, 4], cpu
 
 
+def symmetric_scene(ctx, p, end_time):
+    """scene.yaml.in for the symmetric impact p (strength off) ending at end_time."""
+    V, h = p["velocity"], LENGTH / p["cells"]
+    return ctx.write_scene(HERE / "scene.yaml.in", material=p["material"], velocity=f"{V:g}",
+                           half_velocity=f"{V / 2:.17g}", length=f"{LENGTH:g}",
+                           width=f"{h:.17g}", cells=p["cells"], end_time=f"{end_time:.17g}",
+                           strength="none")
+
+
 def run_release(ctx, p):
     V = p["velocity"]
     Us = ctx.impact(p["material"], p["material"], V)["target"]["Us"]
     h = LENGTH / p["cells"]
-    scene = ctx.write_scene(HERE / "scene.yaml.in", material=p["material"],
-                            velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
-                            length=f"{LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
-                            end_time=f"{RELEASE_TIME * LENGTH / Us:.17g}", strength="none")
-    out, cpu, wall, fom = ctx.solve(scene)
+    out, cpu, wall, fom = ctx.solve(symmetric_scene(ctx, p, RELEASE_TIME * LENGTH / Us))
     mesh, frames = r3dverif.read_frames(out / "results.h5")
     X = frames[0]["position"][:, 0]
     last = frames[-1]
@@ -274,10 +260,7 @@ def run(ctx, p):
                                 strength="none", penalty=f"{PENALTY:g}",
                                 damping=f"{DAMPING:g}")
     else:
-        scene = ctx.write_scene(HERE / "scene.yaml.in", material=p["material"],
-                                velocity=f"{V:g}", half_velocity=f"{V / 2:.17g}",
-                                length=f"{LENGTH:g}", width=f"{h:.17g}", cells=p["cells"],
-                                end_time=f"{t:.17g}", strength="none")
+        scene = symmetric_scene(ctx, p, t)
     out, cpu, wall, fom = ctx.solve(scene)
     mesh, frames = r3dverif.read_frames(out / "results.h5")
     X = frames[0]["position"][:, 0]  # Lagrangian coordinate (initial x), m
