@@ -51,9 +51,12 @@ RELEASE_TIME = 1.5
 # Johnson-Cook: its rate term makes the precursor follow the numerical rise time (README.md).
 RUNS["quick"] += [{"material": "Al6061", "velocity": 200.0, "cells": n, "hel": True,
                    "strength": "perfectly_plastic"} for n in (100, 200, 400, 800)]
+# Cu from 200 cells: at 100 its precursor's window holds 3-4 elements with the plastic wave's
+# smear reaching in (+11 % against the plate, full tier of a9f11a4).
 RUNS["full"] += [{"material": m, "velocity": 200.0, "cells": n, "hel": True,
                   "strength": "perfectly_plastic"}
-                 for m in ("Al6061", "Cu") for n in (100, 200, 400, 800, 1600)]
+                 for m, ns in (("Al6061", (100, 200, 400, 800, 1600)),
+                               ("Cu", (200, 400, 800, 1600))) for n in ns]
 REF_FACTOR, REF_MIN, REF_COURANT = 10, 2000, 0.2
 RUNS["quick"] += [{"material": "Cu", "velocity": 1000.0, "cells": n, "release": True}
                   for n in (50, 100, 200, 400)]
