@@ -42,9 +42,14 @@ COURANT_TETS = 4000  # target of the sweep's mesh (2.6k tets), unless a run name
 # artificial viscosity, left out of C*, lowers the limit in compressed elements; the step is
 # re-evaluated as the rod deforms); beyond it the outcome must be the predicted one.
 SPECTRAL_BAND = 0.02
+# Without the viscosity the limit is C* itself: the band of the sweep's viscosity-off runs
+# (measured: stable at C/C* = 1.0043, blow-ups from 1.0049 and 1.0097, both formulations).
+SPECTRAL_BAND_UNDAMPED = 0.01
 
 RUNS = {
     "quick": [{"kind": "courant", "C": c} for c in (0.6, 1.0, 1.7, 2.0, 3.0)]
+    # The viscosity off on either side of C* = 1.852 (outside the 1 % band: asserted).
+    + [{"kind": "courant", "C": c, "viscosity": False} for c in (1.83, 1.90)]
     + [{"kind": "viscosity", "on": on, "cells": 200} for on in (True, False)]
     + [{"kind": "mesh", "quality": q, "size": 0.0012} for q in ("poor", "improved")]
     + [{"kind": "locking", "formulation": f, "tets": 6000}
@@ -57,6 +62,11 @@ RUNS = {
     # The plain tet on the three meshes (its C* is lower: 1.0-1.3).
     + [{"kind": "courant", "C": c, "tets": n, "formulation": "constant_strain"}
        for n in (4000, 12000, 36000) for c in (1.0, 1.2, 1.4)]
+    # The viscosity off, close around C*: nodal_pressure on the 2.6k-tet mesh (C* 1.852), the
+    # plain tet on the 30.6k one (C* 1.015).
+    + [{"kind": "courant", "C": c, "viscosity": False} for c in (1.80, 1.83, 1.84, 1.86, 1.87, 1.90)]
+    + [{"kind": "courant", "C": c, "tets": 36000, "formulation": "constant_strain",
+        "viscosity": False} for c in (1.0, 1.02, 1.03, 1.05)]
     + [{"kind": "viscosity", "on": on, "cells": n} for on in (True, False) for n in (100, 200, 400)]
     + [{"kind": "mesh", "quality": q, "size": s} for s in (0.0012, 0.0008)
        for q in ("poor", "improved")]
@@ -70,7 +80,8 @@ def run_name(p):
     if k == "courant":
         n = p.get("tets", COURANT_TETS)
         return (f"courant_{p['C']:g}" + ("" if n == COURANT_TETS else f"_{n // 1000}k")
-                + ("_cst" if p.get("formulation") == "constant_strain" else ""))
+                + ("_cst" if p.get("formulation") == "constant_strain" else "")
+                + ("" if p.get("viscosity", True) else "_nov"))
     if k == "viscosity":
         return f"visc_{'on' if p['on'] else 'off'}_N{p['cells']}"
     if k == "mesh":
@@ -85,7 +96,9 @@ def series_name(p):
         band = "C <= 1, documented stable" if p["C"] <= 1.0 else "C > 1"
         n = p.get("tets", COURANT_TETS)
         plain = ", plain tet" if p.get("formulation") == "constant_strain" else ""
-        return f"Courant sweep, {band} (elastic rod end-on, target {n // 1000}k tets{plain})"
+        visc = "" if p.get("viscosity", True) else ", viscosity off"
+        return (f"Courant sweep, {band} (elastic rod end-on, target {n // 1000}k tets"
+                f"{plain}{visc})")
     if k == "viscosity":
         return f"Cu 1000 m/s shock, viscosity {'on' if p['on'] else 'off'}"
     if k == "mesh":
@@ -121,14 +134,17 @@ def courant(ctx, p):
                             radius=f"{R:.17g}", gap=f"{ROD.GAP:g}", target_tets=n)
     _, cpu_mesh, wall_mesh = ctx.call(["reactor3d", "mesh", shape, "-o", ctx.run_dir / "rod.msh"])
     res = ROD.measure(ctx, shape_p, "rod.msh", cpu_mesh, wall_mesh, courant=p["C"],
-                      allow_blowup=True, formulation=formulation)
+                      allow_blowup=True, formulation=formulation,
+                      viscosity=VISC_ON if p.get("viscosity", True) else VISC_OFF)
     C = p["C"]
     c_star, ntet = spectral_limit(ctx.run_dir / "rod.msh", formulation)
 
+    band = SPECTRAL_BAND if p.get("viscosity", True) else SPECTRAL_BAND_UNDAMPED
+
     def predicted(q, stable):
-        """The spectral limit, and the outcome against it beyond SPECTRAL_BAND."""
+        """The spectral limit, and the outcome against it beyond the band."""
         q["spectral_limit"] = (c_star, float("nan"))
-        if abs(C / c_star - 1.0) > SPECTRAL_BAND:
+        if abs(C / c_star - 1.0) > band:
             q["outcome_as_predicted"] = (1.0 if stable == (C < c_star) else 0.0, 1.0)
         return q
 
@@ -255,12 +271,13 @@ def plot(out, records):
     if cr:
         fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 3.8))
 
-        def sweep(run):  # courant_<C>[_<n>k][_cst] -> (C, mesh and formulation label)
-            m = re.fullmatch(r"courant_([0-9.]+)(?:_([0-9]+k))?(_cst)?", run)
+        def sweep(run):  # courant_<C>[_<n>k][_cst][_nov] -> (C, mesh, formulation, viscosity)
+            m = re.fullmatch(r"courant_([0-9.]+)(?:_([0-9]+k))?(_cst)?(_nov)?", run)
             return float(m.group(1)), (f"target {m.group(2) or '4k'} tets"
-                                       + (", plain tet" if m.group(3) else ""))
+                                       + (", plain tet" if m.group(3) else "")
+                                       + (", viscosity off" if m.group(4) else ""))
         series = list(dict.fromkeys(sweep(run)[1] for run in cr))
-        colours = dict(zip(series, ("b", "g", "m", "c", "tab:orange", "tab:brown")))
+        colours = dict(zip(series, ("b", "g", "m", "c", "tab:orange", "tab:brown", "k", "r")))
         rows = {s_: 0.8 ** i for i, s_ in enumerate(series)}  # crosses do not hide each other
         for run in cr:
             C, label = sweep(run)
@@ -297,6 +314,8 @@ def plot(out, records):
         a3.axvline(1.0, color="k", lw=1.0)
         for edge in (1.0 - SPECTRAL_BAND, 1.0 + SPECTRAL_BAND):
             a3.axvline(edge, color="gray", ls=":", lw=0.8)
+        for edge in (1.0 - SPECTRAL_BAND_UNDAMPED, 1.0 + SPECTRAL_BAND_UNDAMPED):
+            a3.axvline(edge, color="gray", ls="--", lw=0.6)  # the viscosity-off runs' band
         a3.set_yticks(range(len(series)))
         a3.set_yticklabels(series, fontsize=6)
         a3.set_xlabel("C / C* (o finished and right, □ finished but wrong, x blow-up detected)")
