@@ -462,8 +462,9 @@ def plot_quantities(out, records):
         for ax, q in zip(axes.flat, qs):
             norm = all(r["reference"] == 0 for r in rs if r["quantity"] == q)
             for s in dict.fromkeys(r["series"] for r in rs if r["quantity"] == q):
-                pts = sorted((r["h"], abs(r["value"]) if norm else r["value"], r["reference"],
-                              r["tolerance"]) for r in rs if r["quantity"] == q and r["series"] == s)
+                pts = sorted(((r["h"], abs(r["value"]) if norm else r["value"], r["reference"],
+                               r["tolerance"]) for r in rs
+                              if r["quantity"] == q and r["series"] == s), key=lambda p: p[0])
                 line, = ax.semilogx([p[0] for p in pts], [p[1] for p in pts], "o-", label=s)
                 ref = pts[0][2]
                 if ref is None or not math.isfinite(ref):

@@ -108,7 +108,9 @@ AGAINST_AXISYM = {"impact_face_radius": "radius_vs_axisym", "final_length": "len
 def finalize(records):
     """With three axisym runs (the full tier), each tet run's radius and length are also compared
     with the axisym series' Richardson extrapolation: new records `radius_vs_axisym` and
-    `length_vs_axisym` (same values, that reference). Without three, none are added."""
+    `length_vs_axisym` (same values, that reference). Without three, none are added. Derived
+    records already there (a stored results.json re-checked with --report-only) are replaced."""
+    records[:] = [r for r in records if r["quantity"] not in AGAINST_AXISYM.values()]
     for quantity, derived in AGAINST_AXISYM.items():
         ax = sorted((r for r in records if r["series"] == "axisym Q1/P0"
                      and r["quantity"] == quantity), key=lambda r: -r["h"])

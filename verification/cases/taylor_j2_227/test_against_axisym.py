@@ -2,7 +2,8 @@
 """taylor_j2_227's finalize on made-up records: with three axisym runs whose radii follow
 R(h) = R_inf + c h^2 exactly, every tet run gets a radius_vs_axisym record whose reference is
 R_inf (Richardson recovers it and the order 2), the same value as its impact_face_radius, and
-the axisym runs get none; with two axisym runs nothing is added."""
+the axisym runs get none; a second finalize replaces them; with two axisym runs nothing is
+added."""
 import importlib.util
 import math
 import sys
@@ -39,6 +40,12 @@ for r in derived:
         fail.append(f"{r['run']}: note {r['reference_note']!r}")
 base = {r["run"]: r["value"] for r in records if r["quantity"] == "impact_face_radius"}
 fail += [f"{r['run']}: value changed" for r in derived if r["value"] != base[r["run"]]]
+# Idempotent: finalize on records that already hold derived ones (a stored results.json
+# re-checked with --report-only) replaces them.
+n_all = len(records)
+case.finalize(records)
+if len(records) != n_all:
+    fail.append(f"a second finalize changed {n_all} records to {len(records)}")
 two = [r for r in records if r["quantity"] == "impact_face_radius"][1:]
 n_before = len(two)
 case.finalize(two)
