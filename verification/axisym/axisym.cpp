@@ -76,11 +76,14 @@ double volume_per_radian(const Quad& x) {
     return tri(x[0], x[1], x[2]) + tri(x[0], x[2], x[3]);
 }
 
-std::array<std::array<double, 2>, 4>
-internal_forces(const Quad& x, const std::array<std::array<double, 4>, 4>& s) {
+namespace {
+/// f_a = -integral of B_a^T sigma r dA over the quad's Gauss points (run() passes the points it
+/// keeps; internal_forces computes them).
+std::array<std::array<double, 2>, 4> forces_at(const std::array<Point, 4>& pts,
+                                               const std::array<std::array<double, 4>, 4>& s) {
     std::array<std::array<double, 2>, 4> f{};
     for (int g = 0; g < 4; ++g) {
-        const Point p = gauss_point(x, g);
+        const Point& p = pts[g];
         const auto& sg = s[g];
         for (int a = 0; a < 4; ++a) {
             f[a][0] -= p.detJ * (p.r * (p.dNdr[a] * sg[0] + p.dNdz[a] * sg[3]) + p.N[a] * sg[2]);
@@ -90,21 +93,34 @@ internal_forces(const Quad& x, const std::array<std::array<double, 4>, 4>& s) {
     return f;
 }
 
+/// The rate of deformation (rr, zz, tt, rz) and the spin at one Gauss point.
+void rates_at(const Point& p, const std::array<std::array<double, 2>, 4>& v,
+              std::array<double, 4>& D, double& w) {
+    double Lrr = 0.0, Lrz = 0.0, Lzr = 0.0, Lzz = 0.0, vr = 0.0;
+    for (int a = 0; a < 4; ++a) {
+        Lrr += v[a][0] * p.dNdr[a];
+        Lrz += v[a][0] * p.dNdz[a];
+        Lzr += v[a][1] * p.dNdr[a];
+        Lzz += v[a][1] * p.dNdz[a];
+        vr += v[a][0] * p.N[a];
+    }
+    D = {Lrr, Lzz, vr / p.r, 0.5 * (Lrz + Lzr)};
+    w = 0.5 * (Lrz - Lzr);
+}
+} // namespace
+
+std::array<std::array<double, 2>, 4>
+internal_forces(const Quad& x, const std::array<std::array<double, 4>, 4>& s) {
+    std::array<Point, 4> pts;
+    for (int g = 0; g < 4; ++g)
+        pts[g] = gauss_point(x, g);
+    return forces_at(pts, s);
+}
+
 void rates(const Quad& x, const std::array<std::array<double, 2>, 4>& v,
            std::array<std::array<double, 4>, 4>& D, std::array<double, 4>& w) {
-    for (int g = 0; g < 4; ++g) {
-        const Point p = gauss_point(x, g);
-        double Lrr = 0.0, Lrz = 0.0, Lzr = 0.0, Lzz = 0.0, vr = 0.0;
-        for (int a = 0; a < 4; ++a) {
-            Lrr += v[a][0] * p.dNdr[a];
-            Lrz += v[a][0] * p.dNdz[a];
-            Lzr += v[a][1] * p.dNdr[a];
-            Lzz += v[a][1] * p.dNdz[a];
-            vr += v[a][0] * p.N[a];
-        }
-        D[g] = {Lrr, Lzz, vr / p.r, 0.5 * (Lrz + Lzr)};
-        w[g] = 0.5 * (Lrz - Lzr);
-    }
+    for (int g = 0; g < 4; ++g)
+        rates_at(gauss_point(x, g), v, D[g], w[g]);
 }
 
 namespace {
@@ -249,6 +265,11 @@ double hyperelastic_update(const Material& m, const Point& go, const std::array<
 }
 } // namespace
 
+namespace {
+/// The `strength:` block (Johnson-Cook; linear hardening is n = 1, C = 0) into m.
+void read_strength(const r3d::yaml::Node& st, Material& m);
+} // namespace
+
 Scene read_scene(const std::string& path) {
     using r3d::yaml::Range;
     const auto root = r3d::yaml::Node::load_file(path);
@@ -307,11 +328,18 @@ Scene read_scene(const std::string& path) {
         if (!s.uniaxial)
             mat.fail("missing required field 'strength' (only a plate may be strength-free)");
         m.hydro = true; // no deviatoric stress
-        m.cv = mat.number_or("cv", 0.0, Range::non_negative());
-        m.T0 = mat.number_or("T0", m.Tr, Range::positive());
-        return s;
+    } else {
+        read_strength(mat["strength"], m);
     }
-    const auto st = mat["strength"];
+    m.cv = mat.number_or("cv", 0.0, Range::non_negative());
+    m.T0 = mat.number_or("T0", m.Tr, Range::positive());
+    m.taylor_quinney = mat.number_or("taylor_quinney", 0.9, Range::closed(0.0, 1.0));
+    return s;
+}
+
+namespace {
+void read_strength(const r3d::yaml::Node& st, Material& m) {
+    using r3d::yaml::Range;
     st.expect_keys({"G", "A", "B", "n", "C", "eps_dot0", "m", "Tm", "Tr"});
     m.G = st.number("G", Range::positive());
     m.A = st.number("A", Range::positive());
@@ -322,11 +350,8 @@ Scene read_scene(const std::string& path) {
     m.m = st.number_or("m", 1.0, Range::positive());
     m.Tr = st.number_or("Tr", 293.0, Range::positive());
     m.Tm = st.number_or("Tm", 1356.0, Range::greater_than(m.Tr));
-    m.cv = mat.number_or("cv", 0.0, Range::non_negative());
-    m.T0 = mat.number_or("T0", m.Tr, Range::positive());
-    m.taylor_quinney = mat.number_or("taylor_quinney", 0.9, Range::closed(0.0, 1.0));
-    return s;
 }
+} // namespace
 
 namespace {
 /// The plate in uniaxial strain (README.md, "Plate"): a column of cells along z on the rigid
@@ -572,19 +597,13 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
         // Nodal forces from the stresses at t (f_a = -integral of B_a^T sigma r dA).
 #pragma omp parallel for schedule(static)
         for (int e = 0; e < ne; ++e) {
-            std::array<std::array<double, 2>, 4> f{};
             const double pq = p[e] + q[e];
+            std::array<std::array<double, 4>, 4> sigma;
             for (int g = 0; g < 4; ++g) {
-                const Point& gp = gpts[e][g];
                 const auto& sg = s[e][g];
-                const double srr = sg[0] - pq, szz = sg[1] - pq, stt = sg[2] - pq, srz = sg[3];
-                for (int a = 0; a < 4; ++a) {
-                    f[a][0] -=
-                        gp.detJ * (gp.r * (gp.dNdr[a] * srr + gp.dNdz[a] * srz) + gp.N[a] * stt);
-                    f[a][1] -= gp.detJ * gp.r * (gp.dNdr[a] * srz + gp.dNdz[a] * szz);
-                }
+                sigma[g] = {sg[0] - pq, sg[1] - pq, sg[2] - pq, sg[3]};
             }
-            fe[e] = f;
+            fe[e] = forces_at(gpts[e], sigma);
         }
         // Velocities at t + dt/2, the axis and the wall.
         const double dtv = res.cycles == 0 ? 0.5 * dt : 0.5 * (dt_prev + dt);
@@ -638,22 +657,18 @@ Result run(const Scene& sc, const std::function<void(long, double, double)>& pro
             const double Vn = volume_per_radian(xn);
             const double rho_n = me[e] / Vn;
             double dev_work = 0.0;
+            std::array<std::array<double, 2>, 4> ve;
+            for (int a = 0; a < 4; ++a)
+                ve[a] = {vr[conn[e][a]], vz[conn[e][a]]};
             for (int g = 0; g < 4; ++g) {
                 const Point& gp = gh[g];
-                double Lrr = 0.0, Lrz = 0.0, Lzr = 0.0, Lzz = 0.0, vrg = 0.0;
-                for (int a = 0; a < 4; ++a) {
-                    const double var = vr[conn[e][a]], vaz = vz[conn[e][a]];
-                    Lrr += var * gp.dNdr[a];
-                    Lrz += var * gp.dNdz[a];
-                    Lzr += vaz * gp.dNdr[a];
-                    Lzz += vaz * gp.dNdz[a];
-                    vrg += var * gp.N[a];
-                }
-                const double Dtt = vrg / gp.r, tr3 = (Lrr + Lzz + Dtt) / 3.0;
-                const std::array<double, 4> Dd = {Lrr - tr3, Lzz - tr3, Dtt - tr3,
-                                                  0.5 * (Lrz + Lzr)};
+                std::array<double, 4> D;
+                double w = 0.0;
+                rates_at(gp, ve, D, w);
+                const double tr3 = (D[0] + D[1] + D[2]) / 3.0;
+                const std::array<double, 4> Dd = {D[0] - tr3, D[1] - tr3, D[2] - tr3, D[3]};
                 // Hughes-Winget rotation in the meridian plane: (I - W dt/2)^-1 (I + W dt/2).
-                const double hw = 0.25 * (Lrz - Lzr) * dt, den = 1.0 / (1.0 + hw * hw);
+                const double hw = 0.5 * w * dt, den = 1.0 / (1.0 + hw * hw);
                 const double c = (1.0 - hw * hw) * den, sn = 2.0 * hw * den;
                 auto& sg = s[e][g];
                 const double rate = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
