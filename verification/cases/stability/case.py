@@ -39,11 +39,13 @@ VISC_ON = "{linear: 0.06, quadratic: 1.5}"
 VISC_OFF = "{linear: 0, quadratic: 0}"
 COURANT_TETS = 4000  # target of the sweep's mesh (2.6k tets), unless a run names another
 # Within this fraction of the mesh's spectral limit C* (spectral.py) a run may go either way (the
-# artificial viscosity, left out of C*, lowers the limit in compressed elements; the step is
-# re-evaluated as the rod deforms); beyond it the outcome must be the predicted one.
+# artificial viscosity, left out of C*, shortens the step in compressed elements, which moves the
+# observed limit up to 1.015-1.035 C* for the plain tet; the step is re-evaluated as the rod
+# deforms); beyond it the outcome must be the predicted one.
 SPECTRAL_BAND = 0.02
 # Without the viscosity the limit is C* itself: the band of the sweep's viscosity-off runs
-# (measured: stable at C/C* = 1.0043, blow-ups from 1.0049 and 1.0097, both formulations).
+# (measured: nodal_pressure stable at C/C* = 1.0043 and blown up at 1.0097; the plain tet stable
+# at 0.9852 and blown up at 1.0049).
 SPECTRAL_BAND_UNDAMPED = 0.01
 
 RUNS = {
