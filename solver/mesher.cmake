@@ -62,6 +62,10 @@ r3d_mesh_cli_fail(overlap
 r3d_mesh_cli_fail(empty_csg "empty_csg.yaml: body 'ghost' is empty")
 r3d_mesh_cli_fail(curvature_and_grading
                   "curvature_and_grading.yaml:5:.*curvature: cannot be combined with 'grading'")
+r3d_mesh_cli_fail(shell_fraction
+                  "shell_fraction.yaml:4:.*shell_rings: node counts per ring must be whole numbers, got 10.5")
+r3d_mesh_cli_fail(shell_and_grading
+                  "shell_and_grading.yaml:5:.*shell_rings: needs a uniform size: cannot be combined with 'grading'")
 r3d_mesh_cli_fail(open_stl "open.stl: the STL surface is not closed: 4 open edges, 0 non-manifold edges; first: the edge .* is used by 1 triangle")
 add_test(NAME reactor3d_mesh_missing_file
          COMMAND ${_xf} "File does not exist: .*nope.yaml" $<TARGET_FILE:reactor3d> mesh

@@ -37,6 +37,137 @@ Vec3 point_at_arclength(const DomainCurve& c, double s) {
     return c.closed ? c.points.front() : c.points.back();
 }
 
+/// Structured cylinder shells (PlacementOptions::shell_layers): bent (110) layers of the BCC
+/// lattice on every lateral cylinder patch between two planar rims of one body. Adds the nodes
+/// (frozen) to `nodes`, `taken` and `shell`, and marks the rims it filled in `curve_done`.
+void add_cylinder_shells(const Domain& d, const PlacementOptions& opt, NodeSet& nodes,
+                         HashGrid& taken, HashGrid& shell, std::vector<std::uint8_t>& curve_done) {
+    using K = geometry::Atom::Kind;
+    const double h = opt.sizing.h;
+    const double a = opt.lattice_ratio * h;
+    const double tol = 1e-6 * h;
+    struct Rim {
+        std::size_t curve;
+        double t; // axial coordinate in the group's frame
+    };
+    struct Group {
+        geometry::Atom cyl;
+        std::vector<Rim> rims;
+    };
+    std::vector<Group> groups;
+    const auto& curves = d.curves();
+    for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+        const auto& c = curves[ci];
+        if (!c.closed || c.points.empty())
+            continue;
+        const geometry::Atom* cyl = nullptr;
+        const geometry::Atom* pl = nullptr;
+        if (c.a.kind == K::cylinder && c.b.kind == K::plane) {
+            cyl = &c.a;
+            pl = &c.b;
+        } else if (c.b.kind == K::cylinder && c.a.kind == K::plane) {
+            cyl = &c.b;
+            pl = &c.a;
+        } else {
+            continue;
+        }
+        if (std::abs(dot(cyl->n, pl->n)) < 1.0 - 1e-9)
+            continue; // an oblique cut: the rim is an ellipse
+        Group* g = nullptr;
+        for (auto& gr : groups) {
+            const Vec3 dp = cyl->p - gr.cyl.p;
+            const Vec3 off = dp - dot(dp, gr.cyl.n) * gr.cyl.n;
+            if (std::abs(cyl->r - gr.cyl.r) < 1e-9 * gr.cyl.r &&
+                std::abs(std::abs(dot(cyl->n, gr.cyl.n)) - 1.0) < 1e-12 && norm(off) < tol)
+                g = &gr;
+        }
+        if (!g) {
+            groups.push_back({*cyl, {}});
+            g = &groups.back();
+        }
+        g->rims.push_back({ci, dot(c.points.front() - g->cyl.p, g->cyl.n)});
+    }
+    std::size_t added = 0;
+    for (auto& g : groups) {
+        std::sort(g.rims.begin(), g.rims.end(),
+                  [](const Rim& x, const Rim& y) { return x.t < y.t; });
+        const Vec3 n = g.cyl.n;
+        const Vec3 e1 = geometry::normalized(std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0})
+                                                                 : cross(n, Vec3{0, 1, 0}));
+        const Vec3 e2 = cross(n, e1);
+        const double r = g.cyl.r;
+        auto at = [&](double t, double rad, double th) {
+            return g.cyl.p + n * t + e1 * (rad * std::cos(th)) + e2 * (rad * std::sin(th));
+        };
+        for (std::size_t i = 0; i + 1 < g.rims.size(); ++i) {
+            const double t0 = g.rims[i].t, t1 = g.rims[i + 1].t;
+            if (t1 - t0 < a)
+                continue;
+            // The whole patch must be the boundary of one body, and not an interface.
+            int body = -1;
+            bool ok = true;
+            for (int it = 1; it <= 3 && ok; ++it)
+                for (int ia = 0; ia < 12 && ok; ++ia) {
+                    const Vec3 x = at(t0 + (t1 - t0) * 0.25 * it, r, 2 * M_PI * ia / 12.0);
+                    int on = -1, count = 0;
+                    for (std::size_t b = 0; b < d.bodies().size(); ++b)
+                        if (std::abs(d.bodies()[b].shape->sdf(x)) < tol) {
+                            on = static_cast<int>(b);
+                            ++count;
+                        }
+                    ok = count == 1 && (body < 0 || body == on);
+                    body = on;
+                }
+            if (!ok)
+                continue;
+            // The material side: -1 inside the cylinder (a solid rod), +1 outside (a hole).
+            const double side = d.sdf(at(0.5 * (t0 + t1), r - 0.05 * a, 0.0)) < 0 ? -1.0 : 1.0;
+            const auto nplane =
+                std::max<long>(1, std::lround((t1 - t0) / (opt.shell_axial * a / std::sqrt(2.0))));
+            const double dr = opt.shell_depth * a / std::sqrt(2.0);
+            const auto& shape = *d.bodies()[static_cast<std::size_t>(body)].shape;
+            for (long k = 0; k <= nplane; ++k) {
+                const double t =
+                    t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(nplane);
+                const bool end = k == 0 || k == nplane;
+                for (std::size_t j = 0; j < opt.shell_rings.size(); ++j) {
+                    const double rj = r + side * static_cast<double>(j) * dr;
+                    if (rj < 0.25 * a)
+                        break;
+                    const int nr = opt.shell_rings[j];
+                    const double shift =
+                        0.5 * static_cast<double>((j + static_cast<std::size_t>(k)) & 1);
+                    for (int m = 0; m < nr; ++m) {
+                        Vec3 x = at(t, rj, 2 * M_PI * (m + shift) / nr);
+                        if (taken.any_within(x, 0.3 * a))
+                            continue; // a rim shared with the next patch
+                        if (j == 0 && end) {
+                            const auto ci = g.rims[k == 0 ? i : i + 1].curve;
+                            if (!d.project_to_curve(x, static_cast<int>(ci)))
+                                continue;
+                            nodes.add(x, NodeKind::curve, static_cast<std::int32_t>(ci), true);
+                        } else if (j == 0 || end) {
+                            if (std::abs(shape.sdf(x)) > tol)
+                                continue; // a ring point off the cap (no cap there)
+                            nodes.add(x, NodeKind::surface, body, true);
+                        } else {
+                            if (!(d.sdf(x) < -0.25 * a))
+                                continue;
+                            nodes.add(x, NodeKind::interior, -1, true);
+                        }
+                        taken.add(x);
+                        shell.add(x);
+                        ++added;
+                    }
+                }
+            }
+            curve_done[g.rims[i].curve] = 1;
+            curve_done[g.rims[i + 1].curve] = 1;
+        }
+    }
+    log::debug("cylinder shells: {} nodes", added);
+}
+
 } // namespace
 
 SizeField::SizeField(const Domain& d, const Sizing& s) : s_(s), h_min_(s.h) {
@@ -179,9 +310,17 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
         nodes.add(p, NodeKind::corner, -1, true);
         taken.add(p);
     }
+    // Structured cylinder shells (opt-in): their rims are filled here.
+    std::vector<std::uint8_t> curve_done(d.curves().size(), 0);
+    HashGrid shell(opt.lattice_ratio * h);
+    const bool shells = !opt.shell_rings.empty() && !sf.varies();
+    if (shells)
+        add_cylinder_shells(d, opt, nodes, taken, shell, curve_done);
     // Curves: equal arc length at the local spacing.
     for (std::size_t ci = 0; ci < d.curves().size(); ++ci) {
         const auto& c = d.curves()[ci];
+        if (curve_done[ci])
+            continue;
         // Curvature-refined: the finest spacing along the curve (a rim of a refined hole).
         double hc = hloc(c.points.front());
         if (curved)
@@ -235,7 +374,8 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     const double a = opt.lattice_ratio * h;
     std::vector<std::vector<Vec3>> slabs = detail::bcc_slabs(bb, a, [&](const Vec3& x) {
         int b = 0;
-        return d.sdf(x) < 0 && d.boundary_distance(x, b) > opt.surface_gap * hloc(x);
+        return d.sdf(x) < 0 && d.boundary_distance(x, b) > opt.surface_gap * hloc(x) &&
+               !(shells && shell.any_within(x, 0.7 * a));
     });
     if (curved) {
         // Exclusion radius of the greedy thinning / local h. Measured on a block with a rod of
@@ -267,7 +407,8 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
             }
         slabs.push_back(std::move(kept));
     }
-    std::size_t interior = 0;
+    std::size_t interior = static_cast<std::size_t>(
+        std::count(nodes.kind.begin(), nodes.kind.end(), NodeKind::interior)); // shell layers
     for (const auto& sl : slabs)
         for (const Vec3& p : sl) {
             if (graded && !curved) {

@@ -5,6 +5,7 @@
 #include "r3d/geometry/shape_yaml.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <set>
@@ -48,7 +49,8 @@ MeshScene load_mesh_scene(const std::string& path) {
         a->expect_keys({"lattice_ratio", "surface_spacing", "surface_gap", "r0_ratio", "free_depth",
                         "interior_gap", "peel_below", "insert_above", "gradient_below",
                         "smooth_below", "mean_above", "flip_below", "collapse_below",
-                        "polish_mean_above", "odt_iterations", "odt_surface"});
+                        "polish_mean_above", "odt_iterations", "odt_surface", "shell_rings",
+                        "shell_depth", "shell_axial"});
         const auto pos = yaml::Range::positive();
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
         o.place.surface_spacing = a->number_or("surface_spacing", o.place.surface_spacing, pos);
@@ -73,6 +75,17 @@ MeshScene load_mesh_scene(const std::string& path) {
         o.odt_iterations =
             static_cast<int>(a->integer_or("odt_iterations", 0, yaml::Range::closed(0, 100)));
         o.odt_surface = a->boolean_or("odt_surface", o.odt_surface);
+        o.place.shell_depth = a->number_or("shell_depth", o.place.shell_depth, pos);
+        o.place.shell_axial = a->number_or("shell_axial", o.place.shell_axial, pos);
+        if (const auto rs = a->optional("shell_rings")) {
+            for (double v : rs->as_numbers(yaml::Range::closed(3, 100000))) {
+                if (v != std::floor(v))
+                    rs->fail(fmt::format("node counts per ring must be whole numbers, got {}", v));
+                o.place.shell_rings.push_back(static_cast<int>(v));
+            }
+            if (o.place.shell_rings.empty())
+                rs->fail("needs at least one ring (the surface)");
+        }
     }
     if (m.has("size")) {
         o.size = m.number("size", yaml::Range::positive());
@@ -120,6 +133,9 @@ MeshScene load_mesh_scene(const std::string& path) {
         if (m.has("grading"))
             (*cv).fail("cannot be combined with 'grading' (not implemented)");
     }
+    if (!o.place.shell_rings.empty() && (m.has("grading") || m.has("curvature")))
+        m["advanced"]["shell_rings"].fail(
+            "needs a uniform size: cannot be combined with 'grading' or 'curvature'");
     sc.echo = root.dump();
     return sc;
 }

@@ -74,6 +74,30 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.015}));
 }
 
+TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
+    // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
+    // (rings of 16, 16, 11, 6 nodes). Measured: 5130 tets, Q 0.9292 / 0.7748, min dihedral
+    // 45.8 deg, volume -1.92 % of 5 pi (16 chords round the rim), against cylinder_5k.yaml's
+    // 4887 tets, 0.9114 / 0.7437, 33.2 deg.
+    const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
+    const Domain db(base.bodies,
+                    {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
+    const QualityReport off = quality_report(mesh_domain(db, base.options).grid);
+    const MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k_shell.yaml"));
+    const double h = sc.options.size;
+    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const MeshResult r = mesh_domain(d, sc.options);
+    const QualityReport on = quality_report(r.grid);
+    EXPECT_GT(on.tets, 4500u);
+    EXPECT_LT(on.tets, 5500u);
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+    EXPECT_GT(on.q_mean, 0.927);
+    EXPECT_GT(on.q_mean, off.q_mean + 0.015);
+    EXPECT_GE(on.q_min, 0.75);
+    EXPECT_GT(on.min_dihedral_deg, 40.0);
+    EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.025}));
+}
+
 TEST(Mesher, RodInAHoleConformsAtTheInterface) {
     const auto block = make_difference(make_box({0, 0, 0}, {1, 1, 1}),
                                        {make_cylinder({0.5, 0.5, -0.1}, {0.5, 0.5, 1.1}, 0.25)});

@@ -123,3 +123,40 @@ TEST(Nodes, SizeLargerThanTheObjectIsRefused) {
         EXPECT_NE(std::string(e.what()).find("larger than half the object"), std::string::npos);
     }
 }
+
+TEST(Nodes, CylinderShellRingsAreBentBccLayersFrozenWithTheirRims) {
+    // The bar (R = 0.5, L = 2) at h = 0.1 with rings of 24, 24, 17, 10 nodes: planes
+    // a / sqrt(2) apart (K = round(2 / 0.0707) = 28), rings 0.96 a / sqrt(2) apart. Every ring
+    // point lies inside or on the bar, so each of the K + 1 planes holds 75 frozen nodes: the
+    // end planes' outer rings are the rims (curve nodes), their other rings cap nodes.
+    const Domain d = cylinder_domain();
+    PlacementOptions po;
+    po.sizing.h = 0.1;
+    po.shell_rings = {24, 24, 17, 10};
+    const NodeSet n = place_nodes(d, po);
+    const long planes = std::lround(2.0 / (0.1 / std::sqrt(2.0))) + 1;
+    std::size_t frozen = 0, rim = 0, lateral = 0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+        if (n.kind[i] == NodeKind::curve) {
+            ++rim;
+            EXPECT_EQ(n.frozen[i], 1);
+        }
+        if (!n.frozen[i])
+            continue;
+        ++frozen;
+        const Vec3 p = n.x[i];
+        const double r = std::hypot(p.x, p.y);
+        if (std::abs(r - 0.5) > 1e-9 || p.z < 1e-9 || p.z > 2 - 1e-9)
+            continue;
+        // A lateral node of plane k sits at 2 pi (m + (k mod 2) / 2) / 24.
+        ++lateral;
+        const double k = p.z / (2.0 / static_cast<double>(planes - 1));
+        EXPECT_TRUE(Close(k, std::round(k), {.abs = 1e-9}));
+        const double m =
+            std::atan2(p.y, p.x) / (2 * M_PI) * 24 - 0.5 * static_cast<double>(std::lround(k) & 1);
+        EXPECT_TRUE(Close(m, std::round(m), {.abs = 1e-9})) << "node " << i;
+    }
+    EXPECT_EQ(rim, 48u); // the two rims hold only the shell's outer ring
+    EXPECT_EQ(lateral, static_cast<std::size_t>(24 * (planes - 2)));
+    EXPECT_EQ(frozen, static_cast<std::size_t>(75 * planes));
+}

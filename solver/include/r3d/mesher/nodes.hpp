@@ -96,6 +96,17 @@ struct PlacementOptions {
     double surface_gap = 0.6;     ///< interior lattice nodes kept this many h from the boundary
     double surface_spacing = 0.8; ///< surface and curve node spacing / h
     std::uint64_t seed = 1;       ///< order of the greedy surface sample
+    /// Structured cylinder shells (opt-in; empty: off). On every lateral patch of a cylinder
+    /// atom between two planar rims of one body (an exterior boundary, not an interface), the
+    /// nodes are laid in rings: ring j (0: the surface) holds shell_rings[j] nodes, rings are
+    /// `shell_depth` a / sqrt(2) apart toward the material, in planes `shell_axial` a / sqrt(2)
+    /// apart between the rims, and each ring is turned by half its step from its neighbours in
+    /// radius and in axis: the (110) layers of a BCC lattice of edge a = lattice_ratio h, bent
+    /// round the axis. The rims take the end planes' outer rings, the caps their other rings;
+    /// shell nodes stay frozen during the relaxation. The same counts serve every patch.
+    std::vector<int> shell_rings{};
+    double shell_depth = 0.96;
+    double shell_axial = 1.0;
 };
 
 struct RelaxOptions {
