@@ -76,8 +76,8 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
 
 TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
-    // (rings of 16, 16, 11, 6 nodes). Measured: 5130 tets, Q 0.9292 / 0.7748, min dihedral
-    // 45.8 deg, volume -1.92 % of 5 pi (16 chords round the rim), against cylinder_5k.yaml's
+    // (rings of 16, 16, 11, 6 nodes). Measured: 5130 tets, Q 0.9295 / 0.8000, min dihedral
+    // 46.1 deg, volume -1.92 % of 5 pi (16 chords round the rim), against cylinder_5k.yaml's
     // 4887 tets, 0.9114 / 0.7437, 33.2 deg.
     const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const Domain db(base.bodies,
@@ -93,7 +93,7 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
     EXPECT_GT(on.q_mean, 0.927);
     EXPECT_GT(on.q_mean, off.q_mean + 0.015);
-    EXPECT_GE(on.q_min, 0.75);
+    EXPECT_GE(on.q_min, 0.79);
     EXPECT_GT(on.min_dihedral_deg, 40.0);
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.025}));
 }
