@@ -34,7 +34,7 @@ def table(reports):
             '|---|---|---|---|---|---|---|---|---|---|---|']
     for d in reports:
         t = d.get('seconds')
-        rows.append('| {name} | {tets} | {nodes} | {q_mean:.3f} | {q_min:.3f} | {q_p01:.3f} | '
+        rows.append('| {name} | {tets} | {nodes} | {q_mean:.4f} | {q_min:.3f} | {q_p01:.3f} | '
                     '{frac_below_0_3:.2g} | {frac_below_0_5:.2g} | {min_dihedral_deg:.1f} | '
                     '{volume:.4f} | {t} |'.format(t='' if t is None else f'{t:.2f}', **d))
     return '\n'.join(rows) + '\n'
@@ -49,7 +49,7 @@ def plot(reports, path, title):
         h = d['histogram_best_first']
         centres = [1 - 0.05 * (i + 0.5) for i in range(len(h))]
         ax.plot(centres, h, marker='o', ms=3,
-                label=f"{d['name']}: mean {d['q_mean']:.3f}, min {d['q_min']:.3f}")
+                label=f"{d['name']}: mean {d['q_mean']:.4f}, min {d['q_min']:.3f}")
     ax.set_xlim(1.0, 0.0)  # best to worst, as in the paper
     ax.set_xlabel('radius ratio Q = 3 r_in / R_circ (best → worst)')
     ax.set_ylabel('tetrahedra per 0.05 bin')

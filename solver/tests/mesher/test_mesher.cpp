@@ -53,10 +53,11 @@ TEST(Mesher, PolishRaisesTheMeanAndKeepsTheWorstTets) {
 
 TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
     // benchmarks/scenes/cylinder_5k.yaml (R = 1 m, L = 5 m, ~4.9k tets) with and without the
-    // opt-in ODT steps (mesh.advanced: {odt_iterations: 5, odt_surface: true}). Measured: off
-    // 0.9114 / 0.7437 (4887 tets), on 0.9160 / 0.7501 (4877 tets); deterministic per seed. The
-    // gain is the scene's seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684), +0.0048,
-    // which is why ODT is opt-in (mesher README).
+    // opt-in ODT steps (mesh.advanced: {odt_iterations: 5, odt_surface: true}). Measured with the
+    // scene's smooth_below 1.0: off 0.9117 / 0.7430 (4888 tets), on 0.9156 / 0.7500 (4811 tets);
+    // with the default smoothing 0.9114 / 0.7437 and 0.9160 / 0.7501; deterministic per seed.
+    // The gain is the scene's seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684),
+    // +0.0048 (default smoothing), which is why ODT is opt-in (mesher README).
     MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const double h = sc.options.size;
     const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
@@ -78,7 +79,7 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
     // (rings of 16, 16, 11, 6 nodes). Measured: 5130 tets, Q 0.9295 / 0.8000, min dihedral
     // 46.1 deg, volume -1.92 % of 5 pi (16 chords round the rim), against cylinder_5k.yaml's
-    // 4887 tets, 0.9114 / 0.7437, 33.2 deg.
+    // 4888 tets, 0.9117 / 0.7430, 32.9 deg.
     const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const Domain db(base.bodies,
                     {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
