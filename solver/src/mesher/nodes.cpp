@@ -37,11 +37,25 @@ Vec3 point_at_arclength(const DomainCurve& c, double s) {
     return c.closed ? c.points.front() : c.points.back();
 }
 
-/// Structured cylinder shells (PlacementOptions::shell_layers): bent (110) layers of the BCC
+/// A lateral cylinder patch filled by a shell: the atom and its axial range.
+struct ShellPatch {
+    geometry::Atom cyl;
+    double t0, t1;
+    /// x lies on the patch's surface (within tol).
+    bool holds(const Vec3& x, double tol) const {
+        const double t = dot(x - cyl.p, cyl.n);
+        return t > t0 - tol && t < t1 + tol && std::abs(cyl.value(x)) < tol;
+    }
+};
+
+/// Structured cylinder shells (PlacementOptions::shell_rings): bent (110) layers of the BCC
 /// lattice on every lateral cylinder patch between two planar rims of one body. Adds the nodes
-/// (frozen) to `nodes`, `taken` and `shell`, and marks the rims it filled in `curve_done`.
-void add_cylinder_shells(const Domain& d, const PlacementOptions& opt, NodeSet& nodes,
-                         HashGrid& taken, HashGrid& shell, std::vector<std::uint8_t>& curve_done) {
+/// (frozen) to `nodes`, `taken` and `shell`, marks the rims it filled in `curve_done`, and
+/// returns the patches (the surface sample skips them).
+std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOptions& opt,
+                                            NodeSet& nodes, HashGrid& taken, HashGrid& shell,
+                                            std::vector<std::uint8_t>& curve_done) {
+    std::vector<ShellPatch> patches;
     using K = geometry::Atom::Kind;
     const double h = opt.sizing.h;
     const double a = opt.lattice_ratio * h;
@@ -163,9 +177,11 @@ void add_cylinder_shells(const Domain& d, const PlacementOptions& opt, NodeSet& 
             }
             curve_done[g.rims[i].curve] = 1;
             curve_done[g.rims[i + 1].curve] = 1;
+            patches.push_back({g.cyl, t0, t1});
         }
     }
-    log::debug("cylinder shells: {} nodes", added);
+    log::debug("cylinder shells: {} nodes on {} patches", added, patches.size());
+    return patches;
 }
 
 } // namespace
@@ -314,8 +330,9 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     std::vector<std::uint8_t> curve_done(d.curves().size(), 0);
     HashGrid shell(opt.lattice_ratio * h);
     const bool shells = !opt.shell_rings.empty() && !sf.varies();
+    std::vector<ShellPatch> patches;
     if (shells)
-        add_cylinder_shells(d, opt, nodes, taken, shell, curve_done);
+        patches = add_cylinder_shells(d, opt, nodes, taken, shell, curve_done);
     // Curves: equal arc length at the local spacing.
     for (std::size_t ci = 0; ci < d.curves().size(); ++ci) {
         const auto& c = d.curves()[ci];
@@ -364,7 +381,9 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
             std::swap(cand[i - 1], cand[rng.next() % i]);
         for (const Vec3& p : cand) {
             const double r = 0.85 * opt.surface_spacing * hloc(p);
-            if (taken.any_within(p, r))
+            if (taken.any_within(p, r) ||
+                std::any_of(patches.begin(), patches.end(),
+                            [&](const ShellPatch& sp) { return sp.holds(p, 1e-6 * h); }))
                 continue;
             nodes.add(p, NodeKind::surface, static_cast<std::int32_t>(b));
             taken.add(p);

@@ -159,4 +159,17 @@ TEST(Nodes, CylinderShellRingsAreBentBccLayersFrozenWithTheirRims) {
     EXPECT_EQ(rim, 48u); // the two rims hold only the shell's outer ring
     EXPECT_EQ(lateral, static_cast<std::size_t>(24 * (planes - 2)));
     EXPECT_EQ(frozen, static_cast<std::size_t>(75 * planes));
+    // A denser surface sample (exclusion 0.85 * 0.5 h, smaller than the rings' gaps) still
+    // leaves the patch to the rings: every lateral node is a frozen ring node.
+    po.surface_spacing = 0.5;
+    const NodeSet dense = place_nodes(d, po);
+    std::size_t on_patch = 0;
+    for (std::size_t i = 0; i < dense.size(); ++i) {
+        const Vec3 p = dense.x[i];
+        if (std::abs(std::hypot(p.x, p.y) - 0.5) < 1e-9 && p.z > 1e-9 && p.z < 2 - 1e-9) {
+            ++on_patch;
+            EXPECT_EQ(dense.frozen[i], 1) << "node " << i;
+        }
+    }
+    EXPECT_EQ(on_patch, lateral);
 }
