@@ -1039,7 +1039,8 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         }
         // A re-triangulated candidate is eligible only if every boundary face lies on the
         // input's surface (check_mesh), its volume is within opt.volume_tolerance of the
-        // input's and its node count within opt.node_tolerance; the input optimised in place
+        // input's (or no further off than the input optimised in place, when that one is
+        // beyond it) and its node count within opt.node_tolerance; the input optimised in place
         // (its own boundary faces) always is.
         double vol_in = 0;
         for (std::size_t t = 0; t < in.num_tets(); ++t)
@@ -1048,22 +1049,28 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         std::vector<std::uint8_t> eligible(cands.size(), 0);
         std::vector<double> volume_change(cands.size(), 0.0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
-            const Candidate& c = cands[k];
             double vol = 0;
-            for (std::size_t t = 0; t < c.grid.num_tets(); ++t)
-                vol += signed_volume(c.grid.corner(t, 0), c.grid.corner(t, 1), c.grid.corner(t, 2),
-                                     c.grid.corner(t, 3));
+            const TetGrid& cg = cands[k].grid;
+            for (std::size_t t = 0; t < cg.num_tets(); ++t)
+                vol += signed_volume(cg.corner(t, 0), cg.corner(t, 1), cg.corner(t, 2),
+                                     cg.corner(t, 3));
+            volume_change[k] = vol / vol_in - 1.0;
+        }
+        // A coarse curved input can lose more than the tolerance in place (boundary collapses
+        // cut chords): then a re-triangulated candidate losing no more than that is no worse.
+        const double volume_bound = std::max(opt.volume_tolerance, std::abs(volume_change[0]));
+        for (std::size_t k = 0; k < cands.size(); ++k) {
+            const Candidate& c = cands[k];
             MeshStats cs;
             if (!c.kind.empty())
                 check_mesh(d, c.grid, c.kind, 0.1 * mean_edge, cs);
-            const double dv = vol / vol_in - 1.0;
-            volume_change[k] = dv;
+            const double dv = volume_change[k];
             const double dn =
                 static_cast<double>(c.grid.num_nodes()) / static_cast<double>(in.num_nodes()) - 1.0;
-            eligible[k] = c.grid.num_tets() > 0 &&
-                          (k == 0 || (!c.kind.empty() && cs.boundary_faces_off_surface == 0 &&
-                                      std::abs(dv) <= opt.volume_tolerance &&
-                                      std::abs(dn) <= opt.node_tolerance));
+            eligible[k] =
+                c.grid.num_tets() > 0 &&
+                (k == 0 || (!c.kind.empty() && cs.boundary_faces_off_surface == 0 &&
+                            std::abs(dv) <= volume_bound && std::abs(dn) <= opt.node_tolerance));
             log::info("improve: candidate '{}': {} nodes ({:+.1f} %), {} tets, Q min {:.4f}, "
                       "mean {:.4f}, volume {:+.2f} % of the input's, {} boundary faces off its "
                       "surface; {:.1f} s{}",
@@ -1082,13 +1089,14 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         }
         log::info("improve: kept the '{}' candidate", cands[best].name);
         // The input optimised in place is eligible whatever its volume; say so when the kept
-        // candidate is beyond the tolerance (a coarse curved input, e.g. 2.4 % on a Gmsh rod
-        // with two elements across its radius).
+        // candidate is beyond the tolerance (a coarse curved input, e.g. a Gmsh rod with two
+        // elements across its radius: 2.4 % in place, 2.0 % redistributed).
         if (std::abs(volume_change[best]) > opt.volume_tolerance)
             log::warn("improve: the kept '{}' candidate changes the volume by {:+.2f} % of the "
-                      "input's, beyond the {:g} % the re-triangulated candidates are held to; a "
-                      "finer input mesh loses less",
-                      cands[best].name, 100 * volume_change[best], 100 * opt.volume_tolerance);
+                      "input's, beyond the {:g} % tolerance, which no eligible candidate met (in "
+                      "place: {:+.2f} %); a finer input mesh loses less",
+                      cands[best].name, 100 * volume_change[best], 100 * opt.volume_tolerance,
+                      100 * volume_change[0]);
         g = std::move(cands[best].grid);
         st.optimise = cands[best].opt;
         res.kind = std::move(cands[best].kind);
