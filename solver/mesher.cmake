@@ -63,7 +63,7 @@ r3d_mesh_cli_fail(empty_csg "empty_csg.yaml: body 'ghost' is empty")
 r3d_mesh_cli_fail(curvature_and_grading
                   "curvature_and_grading.yaml:5:.*curvature: cannot be combined with 'grading'")
 r3d_mesh_cli_fail(shell_fraction
-                  "shell_fraction.yaml:4:.*shell_rings: node counts per ring must be whole numbers, got 10.5")
+                  "shell_fraction.yaml:4:.*shell_rings\\[1\\]: expected a whole number, got '10.5'")
 r3d_mesh_cli_fail(shell_and_grading
                   "shell_and_grading.yaml:5:.*shell_rings: needs a uniform size: cannot be combined with 'grading'")
 r3d_mesh_cli_fail(open_stl "open.stl: the STL surface is not closed: 4 open edges, 0 non-manifold edges; first: the edge .* is used by 1 triangle")
@@ -106,7 +106,7 @@ add_test(NAME reactor3d_mesh_improve_warns_of_volume_loss
          COMMAND sh -c "/usr/bin/gmsh -3 -format msh41 -o coarse_rod.msh coarse_rod.geo > /dev/null && '$<TARGET_FILE:reactor3d>' mesh improve coarse_rod.msh -o coarse_rod_improved.msh"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(reactor3d_mesh_improve_warns_of_volume_loss PROPERTIES LABELS unit
-    PASS_REGULAR_EXPRESSION "the kept 'redistributed' candidate changes the volume by -2\\.0[0-9] % of the input's, beyond the 2 % tolerance, which no eligible candidate met \\(in place: -2\\.4[0-9] %\\)")
+    PASS_REGULAR_EXPRESSION "the kept 'redistributed' candidate changes the volume by -2\\.0[0-9] % of the input's, beyond the 2 % tolerance, which no candidate met \\(in place: -2\\.4[0-9] %\\)")
 # Bad input written here rather than committed: an STL of two overlapping closed boxes (each closed
 # and manifold, so only the self-intersection test refuses it) and its scene; .msh files made from
 # inverted.msh with a node tag that does not exist, cut short, and with a malformed number.

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fmt/format.h>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -46,6 +47,14 @@ struct Cells {
 };
 
 /// Delaunay of the nodes, keeping the cells whose centroid is inside the object.
+/// The grid's volume: the sum of its tets' signed volumes (m^3).
+double grid_volume(const TetGrid& g) {
+    double vol = 0;
+    for (std::size_t t = 0; t < g.num_tets(); ++t)
+        vol += signed_volume(g.corner(t, 0), g.corner(t, 1), g.corner(t, 2), g.corner(t, 3));
+    return vol;
+}
+
 Cells inside_cells(const Domain& d, const NodeSet& nodes, MeshStats& st) {
     Cells c;
     const std::vector<std::int32_t> all = delaunay_tets(nodes.x);
@@ -765,9 +774,7 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
                 walk(static_cast<std::int32_t>(v), w);
     // Candidate surface points: a barycentric grid on every boundary triangle (fine enough for
     // the smallest spacing tried), in a fixed pseudo-random order.
-    double vol = 0;
-    for (std::size_t t = 0; t < in.num_tets(); ++t)
-        vol += signed_volume(in.corner(t, 0), in.corner(t, 1), in.corner(t, 2), in.corner(t, 3));
+    const double vol = grid_volume(in);
     double a = std::cbrt(2.0 * vol / static_cast<double>(target_nodes));
     NodeSet best;
     double best_ratio = 1e300;
@@ -990,10 +997,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         // (c) The input's boundary nodes and a BCC lattice inside with as many nodes as the
         // input has interior nodes (the mesher's own interior), relaxed near the boundary.
         if (opt.lattice && n_interior > 0) {
-            double vol = 0;
-            for (std::size_t t = 0; t < in.num_tets(); ++t)
-                vol += signed_volume(in.corner(t, 0), in.corner(t, 1), in.corner(t, 2),
-                                     in.corner(t, 3));
+            const double vol = grid_volume(in);
             double a = std::cbrt(2.0 * vol / static_cast<double>(n_interior));
             std::vector<Vec3> lattice;
             const geometry::Aabb bb = d.bounds();
@@ -1039,44 +1043,46 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         }
         // A re-triangulated candidate is eligible only if every boundary face lies on the
         // input's surface (check_mesh), its volume is within opt.volume_tolerance of the
-        // input's (or no further off than the input optimised in place, when that one is
-        // beyond it) and its node count within opt.node_tolerance; the input optimised in place
-        // (its own boundary faces) always is.
-        double vol_in = 0;
-        for (std::size_t t = 0; t < in.num_tets(); ++t)
-            vol_in +=
-                signed_volume(in.corner(t, 0), in.corner(t, 1), in.corner(t, 2), in.corner(t, 3));
-        std::vector<std::uint8_t> eligible(cands.size(), 0);
-        std::vector<double> volume_change(cands.size(), 0.0);
-        for (std::size_t k = 0; k < cands.size(); ++k) {
-            double vol = 0;
-            const TetGrid& cg = cands[k].grid;
-            for (std::size_t t = 0; t < cg.num_tets(); ++t)
-                vol += signed_volume(cg.corner(t, 0), cg.corner(t, 1), cg.corner(t, 2),
-                                     cg.corner(t, 3));
-            volume_change[k] = vol / vol_in - 1.0;
-        }
-        // A coarse curved input can lose more than the tolerance in place (boundary collapses
-        // cut chords): then a re-triangulated candidate losing no more than that is no worse.
-        const double volume_bound = std::max(opt.volume_tolerance, std::abs(volume_change[0]));
+        // input's and its node count within opt.node_tolerance; the input optimised in place
+        // (its own boundary faces) always is. A coarse curved input can lose more than the
+        // tolerance in place (boundary collapses cut chords): when no re-triangulated candidate
+        // meets the tolerance, those changing the volume by no more than the in-place one are
+        // eligible too.
+        const double vol_in = grid_volume(in);
+        std::vector<double> volume_change(cands.size(), 0.0), node_change(cands.size(), 0.0);
+        std::vector<std::size_t> off_surface(cands.size(), 0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
             const Candidate& c = cands[k];
+            volume_change[k] = grid_volume(c.grid) / vol_in - 1.0;
+            node_change[k] =
+                static_cast<double>(c.grid.num_nodes()) / static_cast<double>(in.num_nodes()) - 1.0;
             MeshStats cs;
             if (!c.kind.empty())
                 check_mesh(d, c.grid, c.kind, 0.1 * mean_edge, cs);
-            const double dv = volume_change[k];
-            const double dn =
-                static_cast<double>(c.grid.num_nodes()) / static_cast<double>(in.num_nodes()) - 1.0;
-            eligible[k] =
-                c.grid.num_tets() > 0 &&
-                (k == 0 || (!c.kind.empty() && cs.boundary_faces_off_surface == 0 &&
-                            std::abs(dv) <= volume_bound && std::abs(dn) <= opt.node_tolerance));
+            off_surface[k] = cs.boundary_faces_off_surface;
+        }
+        const auto eligible_within = [&](double bound) {
+            std::vector<std::uint8_t> e(cands.size(), 0);
+            for (std::size_t k = 0; k < cands.size(); ++k)
+                e[k] = cands[k].grid.num_tets() > 0 &&
+                       (k == 0 || (!cands[k].kind.empty() && off_surface[k] == 0 &&
+                                   std::abs(volume_change[k]) <= bound &&
+                                   std::abs(node_change[k]) <= opt.node_tolerance));
+            return e;
+        };
+        std::vector<std::uint8_t> eligible = eligible_within(opt.volume_tolerance);
+        const bool widened = std::abs(volume_change[0]) > opt.volume_tolerance &&
+                             std::count(eligible.begin() + 1, eligible.end(), 1) == 0;
+        if (widened)
+            eligible = eligible_within(std::abs(volume_change[0]));
+        for (std::size_t k = 0; k < cands.size(); ++k) {
+            const Candidate& c = cands[k];
             log::info("improve: candidate '{}': {} nodes ({:+.1f} %), {} tets, Q min {:.4f}, "
                       "mean {:.4f}, volume {:+.2f} % of the input's, {} boundary faces off its "
                       "surface; {:.1f} s{}",
-                      c.name, c.grid.num_nodes(), 100 * dn, c.grid.num_tets(), c.opt.q_min_after,
-                      c.opt.q_mean_after, 100 * dv, cs.boundary_faces_off_surface, c.seconds,
-                      eligible[k] ? "" : " (not eligible)");
+                      c.name, c.grid.num_nodes(), 100 * node_change[k], c.grid.num_tets(),
+                      c.opt.q_min_after, c.opt.q_mean_after, 100 * volume_change[k], off_surface[k],
+                      c.seconds, eligible[k] ? "" : " (not eligible)");
         }
         std::size_t best = 0;
         for (std::size_t k = 1; k < cands.size(); ++k) {
@@ -1088,15 +1094,16 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
                 best = k;
         }
         log::info("improve: kept the '{}' candidate", cands[best].name);
-        // The input optimised in place is eligible whatever its volume; say so when the kept
-        // candidate is beyond the tolerance (a coarse curved input, e.g. a Gmsh rod with two
-        // elements across its radius: 2.4 % in place, 2.0 % redistributed).
+        // Say so when the kept candidate is beyond the tolerance (a coarse curved input, e.g. a
+        // Gmsh rod with two elements across its radius: 2.4 % in place, 2.0 % redistributed).
         if (std::abs(volume_change[best]) > opt.volume_tolerance)
             log::warn("improve: the kept '{}' candidate changes the volume by {:+.2f} % of the "
-                      "input's, beyond the {:g} % tolerance, which no eligible candidate met (in "
-                      "place: {:+.2f} %); a finer input mesh loses less",
+                      "input's, beyond the {:g} % tolerance{}; a finer input mesh loses less",
                       cands[best].name, 100 * volume_change[best], 100 * opt.volume_tolerance,
-                      100 * volume_change[0]);
+                      widened ? fmt::format(", which no candidate met (in place: {:+.2f} %)",
+                                            100 * volume_change[0])
+                              : std::string(" (the input optimised in place is kept whatever "
+                                            "its volume)"));
         g = std::move(cands[best].grid);
         st.optimise = cands[best].opt;
         res.kind = std::move(cands[best].kind);

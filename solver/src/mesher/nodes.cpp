@@ -37,6 +37,17 @@ Vec3 point_at_arclength(const DomainCurve& c, double s) {
     return c.closed ? c.points.front() : c.points.back();
 }
 
+/// x and y carry the same cylinder or sphere surface (within tol, m): the same kind and radius,
+/// and for cylinders parallel axes on one line, for spheres one centre.
+bool same_surface(const geometry::Atom& x, const geometry::Atom& y, double tol) {
+    if (x.kind != y.kind || std::abs(x.r - y.r) > tol)
+        return false;
+    const Vec3 dp = x.p - y.p;
+    if (x.kind == geometry::Atom::Kind::sphere)
+        return norm(dp) <= tol;
+    return std::abs(std::abs(dot(x.n, y.n)) - 1.0) < 1e-12 && norm(dp - dot(dp, y.n) * y.n) <= tol;
+}
+
 /// A lateral cylinder patch filled by a shell: the atom and its axial range.
 struct ShellPatch {
     geometry::Atom cyl;
@@ -88,18 +99,15 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
         if (std::abs(dot(cyl->n, pl->n)) < 1.0 - 1e-9)
             continue; // an oblique cut: the rim is an ellipse
         Group* g = nullptr;
-        for (auto& gr : groups) {
-            const Vec3 dp = cyl->p - gr.cyl.p;
-            const Vec3 off = dp - dot(dp, gr.cyl.n) * gr.cyl.n;
-            if (std::abs(cyl->r - gr.cyl.r) < 1e-9 * gr.cyl.r &&
-                std::abs(std::abs(dot(cyl->n, gr.cyl.n)) - 1.0) < 1e-12 && norm(off) < tol)
+        for (auto& gr : groups)
+            if (same_surface(*cyl, gr.cyl, tol))
                 g = &gr;
-        }
         if (!g) {
             groups.push_back({*cyl, {}});
             g = &groups.back();
         }
-        g->rims.push_back({ci, dot(c.points.front() - g->cyl.p, g->cyl.n)});
+        // The rim's axial place from its plane (exact), not from the traced polyline.
+        g->rims.push_back({ci, dot(pl->p - g->cyl.p, g->cyl.n)});
     }
     std::size_t added = 0;
     for (auto& g : groups) {
@@ -113,6 +121,9 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
         auto at = [&](double t, double rad, double th) {
             return g.cyl.p + n * t + e1 * (rad * std::cos(th)) + e2 * (rad * std::sin(th));
         };
+        // The half-step turn counts planes along the whole group, so that two patches meeting
+        // at a rim (stacked rods) lay that rim's rings once.
+        long kbase = 0;
         for (std::size_t i = 0; i + 1 < g.rims.size(); ++i) {
             const double t0 = g.rims[i].t, t1 = g.rims[i + 1].t;
             if (t1 - t0 < a)
@@ -134,12 +145,13 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
                 }
             if (!ok)
                 continue;
-            // The material side: -1 inside the cylinder (a solid rod), +1 outside (a hole).
-            const double side = d.sdf(at(0.5 * (t0 + t1), r - 0.05 * a, 0.0)) < 0 ? -1.0 : 1.0;
+            // The material side, by the patch's own body (another body may sit in a hole):
+            // -1 inside the cylinder (a solid rod), +1 outside (a hole).
+            const auto& shape = *d.bodies()[static_cast<std::size_t>(body)].shape;
+            const double side = shape.sdf(at(0.5 * (t0 + t1), r - 0.05 * a, 0.0)) < 0 ? -1.0 : 1.0;
             const auto nplane =
                 std::max<long>(1, std::lround((t1 - t0) / (opt.shell_axial * a / std::sqrt(2.0))));
             const double dr = opt.shell_depth * a / std::sqrt(2.0);
-            const auto& shape = *d.bodies()[static_cast<std::size_t>(body)].shape;
             for (long k = 0; k <= nplane; ++k) {
                 const double t =
                     t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(nplane);
@@ -150,20 +162,18 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
                         break;
                     const int nr = opt.shell_rings[j];
                     const double shift =
-                        0.5 * static_cast<double>((j + static_cast<std::size_t>(k)) & 1);
+                        0.5 * static_cast<double>((j + static_cast<std::size_t>(kbase + k)) & 1);
                     for (int m = 0; m < nr; ++m) {
                         Vec3 x = at(t, rj, 2 * M_PI * (m + shift) / nr);
-                        if (taken.any_within(x, 0.3 * a))
-                            continue; // a rim shared with the next patch
+                        if (shell.any_within(x, 0.3 * a))
+                            continue; // a plane shared with the previous patch
                         if (j == 0 && end) {
                             const auto ci = g.rims[k == 0 ? i : i + 1].curve;
                             if (!d.project_to_curve(x, static_cast<int>(ci)))
                                 continue;
                             nodes.add(x, NodeKind::curve, static_cast<std::int32_t>(ci), true);
-                        } else if (j == 0 || end) {
-                            if (std::abs(shape.sdf(x)) > tol)
-                                continue; // a ring point off the cap (no cap there)
-                            nodes.add(x, NodeKind::surface, body, true);
+                        } else if (j == 0 || (end && std::abs(shape.sdf(x)) <= tol)) {
+                            nodes.add(x, NodeKind::surface, body, true); // lateral or cap
                         } else {
                             if (!(d.sdf(x) < -0.25 * a))
                                 continue;
@@ -178,6 +188,7 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
             curve_done[g.rims[i].curve] = 1;
             curve_done[g.rims[i + 1].curve] = 1;
             patches.push_back({g.cyl, t0, t1});
+            kbase += nplane;
         }
     }
     log::debug("cylinder shells: {} nodes on {} patches", added, patches.size());
@@ -214,9 +225,7 @@ SizeField::SizeField(const Domain& d, const Sizing& s) : s_(s), h_min_(s.h) {
             // The same surface listed twice (a hole and the rod filling it) counts once.
             bool dup = false;
             for (const auto& c : curved_)
-                dup = dup || (c.atom.kind == a.kind && norm(c.atom.p - a.p) < 1e-12 &&
-                              std::abs(std::abs(dot(c.atom.n, a.n)) - 1.0) < 1e-12 &&
-                              std::abs(c.atom.r - a.r) < 1e-12);
+                dup = dup || same_surface(c.atom, a, 1e-12);
             if (!dup)
                 curved_.push_back({a, h0});
             h_min_ = std::min(h_min_, h0);
@@ -329,7 +338,10 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     // Structured cylinder shells (opt-in): their rims are filled here.
     std::vector<std::uint8_t> curve_done(d.curves().size(), 0);
     HashGrid shell(opt.lattice_ratio * h);
-    const bool shells = !opt.shell_rings.empty() && !sf.varies();
+    const bool shells = !opt.shell_rings.empty();
+    if (shells && sf.varies())
+        throw std::invalid_argument("the cylinder shell (shell_rings) needs a uniform size: it "
+                                    "cannot be combined with grading or curvature sizing");
     std::vector<ShellPatch> patches;
     if (shells)
         patches = add_cylinder_shells(d, opt, nodes, taken, shell, curve_done);

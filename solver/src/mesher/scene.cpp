@@ -5,7 +5,6 @@
 #include "r3d/geometry/shape_yaml.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <set>
@@ -75,16 +74,22 @@ MeshScene load_mesh_scene(const std::string& path) {
         o.odt_iterations =
             static_cast<int>(a->integer_or("odt_iterations", 0, yaml::Range::closed(0, 100)));
         o.odt_surface = a->boolean_or("odt_surface", o.odt_surface);
-        o.place.shell_depth = a->number_or("shell_depth", o.place.shell_depth, pos);
-        o.place.shell_axial = a->number_or("shell_axial", o.place.shell_axial, pos);
+        // The structured cylinder shell: ring and plane spacings / (a / sqrt(2)), node counts.
+        const auto spacing = yaml::Range::closed(0.25, 4.0);
+        o.place.shell_depth = a->number_or("shell_depth", o.place.shell_depth, spacing);
+        o.place.shell_axial = a->number_or("shell_axial", o.place.shell_axial, spacing);
         if (const auto rs = a->optional("shell_rings")) {
-            for (double v : rs->as_numbers(yaml::Range::closed(3, 100000))) {
-                if (v != std::floor(v))
-                    rs->fail(fmt::format("node counts per ring must be whole numbers, got {}", v));
-                o.place.shell_rings.push_back(static_cast<int>(v));
-            }
-            if (o.place.shell_rings.empty())
-                rs->fail("needs at least one ring (the surface)");
+            const auto rings = rs->elements();
+            if (rings.empty() || rings.size() > 64)
+                rs->fail(fmt::format("needs 1 to 64 rings (the surface ring first), got {}",
+                                     rings.size()));
+            for (const auto& e : rings)
+                o.place.shell_rings.push_back(
+                    static_cast<int>(e.as_integer(yaml::Range::closed(3, 100000))));
+        } else {
+            for (const char* k : {"shell_depth", "shell_axial"})
+                if (a->has(k))
+                    (*a)[k].fail("applies to the cylinder shell only: needs 'shell_rings'");
         }
     }
     if (m.has("size")) {

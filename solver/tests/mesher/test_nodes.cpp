@@ -3,6 +3,7 @@
 #include "r3d/mesher/nodes.hpp"
 #include "r3d/testing/approx.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #ifdef R3D_HAVE_OPENMP
@@ -135,7 +136,18 @@ TEST(Nodes, CylinderShellRingsAreBentBccLayersFrozenWithTheirRims) {
     po.shell_rings = {24, 24, 17, 10};
     const NodeSet n = place_nodes(d, po);
     const long planes = std::lround(2.0 / (0.1 / std::sqrt(2.0))) + 1;
-    std::size_t frozen = 0, rim = 0, lateral = 0;
+    const double dz = 2.0 / static_cast<double>(planes - 1);
+    // Ring j of plane k sits at 2 pi (m + ((j + k) mod 2) / 2) / 24: checked on rings 0 and 1.
+    const auto check_turn = [&](const Vec3& p, int j) {
+        const double k = p.z / dz;
+        EXPECT_TRUE(Close(k, std::round(k), {.abs = 1e-9}));
+        const double m = std::atan2(p.y, p.x) / (2 * M_PI) * 24 -
+                         0.5 * static_cast<double>((j + std::lround(k)) & 1);
+        EXPECT_TRUE(Close(m, std::round(m), {.abs = 1e-9})) << "ring " << j << " at z " << p.z;
+        return std::size_t{1};
+    };
+    std::size_t frozen = 0, rim = 0, lateral = 0, rings_checked = 0, ring1 = 0;
+    const double r1 = 0.5 - 0.96 * 0.1 / std::sqrt(2.0);
     for (std::size_t i = 0; i < n.size(); ++i) {
         if (n.kind[i] == NodeKind::curve) {
             ++rim;
@@ -146,16 +158,17 @@ TEST(Nodes, CylinderShellRingsAreBentBccLayersFrozenWithTheirRims) {
         ++frozen;
         const Vec3 p = n.x[i];
         const double r = std::hypot(p.x, p.y);
+        if (std::abs(r - r1) < 1e-9) {
+            ++ring1;
+            check_turn(p, 1);
+        }
         if (std::abs(r - 0.5) > 1e-9 || p.z < 1e-9 || p.z > 2 - 1e-9)
             continue;
-        // A lateral node of plane k sits at 2 pi (m + (k mod 2) / 2) / 24.
         ++lateral;
-        const double k = p.z / (2.0 / static_cast<double>(planes - 1));
-        EXPECT_TRUE(Close(k, std::round(k), {.abs = 1e-9}));
-        const double m =
-            std::atan2(p.y, p.x) / (2 * M_PI) * 24 - 0.5 * static_cast<double>(std::lround(k) & 1);
-        EXPECT_TRUE(Close(m, std::round(m), {.abs = 1e-9})) << "node " << i;
+        rings_checked += check_turn(p, 0);
     }
+    EXPECT_EQ(rings_checked, lateral);
+    EXPECT_EQ(ring1, static_cast<std::size_t>(24 * planes)); // cap nodes at both ends included
     EXPECT_EQ(rim, 48u); // the two rims hold only the shell's outer ring
     EXPECT_EQ(lateral, static_cast<std::size_t>(24 * (planes - 2)));
     EXPECT_EQ(frozen, static_cast<std::size_t>(75 * planes));
@@ -172,4 +185,37 @@ TEST(Nodes, CylinderShellRingsAreBentBccLayersFrozenWithTheirRims) {
         }
     }
     EXPECT_EQ(on_patch, lateral);
+}
+
+TEST(Nodes, CylinderShellGoesOutwardRoundAHoleAndLaysAStackOnce) {
+    // A hole's rings go into the block, also with a pellet 3 mm inside the hole (the side is
+    // judged by the hole's own body, not by whatever is next to it).
+    PlacementOptions po;
+    po.sizing.h = 0.1;
+    po.shell_rings = {19, 19};
+    const double dr = 0.96 * 0.1 / std::sqrt(2.0);
+    const auto block = make_difference(make_box({-1, -1, 0}, {1, 1, 1}),
+                                       {make_cylinder({0, 0, -0.1}, {0, 0, 1.1}, 0.3)});
+    const Domain d({{"block", 1, block}, {"pellet", 2, make_cylinder({0, 0, 0}, {0, 0, 1}, 0.297)}},
+                   {.probe = 0.01, .step = 0.001});
+    const NodeSet n = place_nodes(d, po);
+    std::size_t outward = 0, inward = 0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+        const double r = std::hypot(n.x[i].x, n.x[i].y);
+        outward += n.frozen[i] && std::abs(r - (0.3 + dr)) < 1e-9;
+        inward += n.frozen[i] && std::abs(r - (0.3 - dr)) < 1e-9;
+    }
+    const long planes = std::lround(1.0 / (0.1 / std::sqrt(2.0))) + 1;
+    EXPECT_EQ(outward, static_cast<std::size_t>(19 * planes));
+    EXPECT_EQ(inward, 0u);
+
+    // Two coaxial rods stacked at z = 1.08 (15 and 13 plane gaps): the shared rim and its
+    // rings are laid once, turned as one stack, so 16 + 14 - 1 planes of 24 + 24 + 17 + 10.
+    po.shell_rings = {24, 24, 17, 10};
+    const Domain s({{"lower", 1, make_cylinder({0, 0, 0}, {0, 0, 1.08}, 0.5)},
+                    {"upper", 2, make_cylinder({0, 0, 1.08}, {0, 0, 2}, 0.5)}},
+                   {.probe = 0.05, .step = 0.01});
+    const NodeSet st = place_nodes(s, po);
+    EXPECT_EQ(std::count(st.frozen.begin(), st.frozen.end(), 1), 75 * 29);
+    EXPECT_EQ(std::count(st.kind.begin(), st.kind.end(), NodeKind::curve), 3 * 24);
 }

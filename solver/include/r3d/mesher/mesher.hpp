@@ -76,6 +76,8 @@ struct ImproveOptions {
     /// A re-triangulated candidate must keep the input's volume within this fraction (its
     /// boundary faces are chords of the input's, which are chords of the true surface: measured
     /// -1.1 % on gmsh's 5k cylinder, -0.3 % at 50k) and its node count within node_tolerance.
+    /// When the input optimised in place is beyond it and no re-triangulated candidate meets
+    /// it, those changing the volume by no more than the in-place one are eligible instead.
     double volume_tolerance = 0.02;
     double node_tolerance = 0.10;
     RelaxOptions relax;

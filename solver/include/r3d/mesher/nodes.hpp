@@ -102,8 +102,10 @@ struct PlacementOptions {
     /// `shell_depth` a / sqrt(2) apart toward the material, in planes `shell_axial` a / sqrt(2)
     /// apart between the rims, and each ring is turned by half its step from its neighbours in
     /// radius and in axis: the (110) layers of a BCC lattice of edge a = lattice_ratio h, bent
-    /// round the axis. The rims take the end planes' outer rings, the caps their other rings;
-    /// shell nodes stay frozen during the relaxation. The same counts serve every patch.
+    /// round the axis. The rims take the end planes' surface rings, the caps their other rings
+    /// (interior nodes where there is no cap); the turn counts planes along all patches of one
+    /// cylinder. Shell nodes stay frozen during the relaxation. The same counts serve every
+    /// patch; shell_rings[0] is the surface ring. place_nodes refuses a varying size.
     std::vector<int> shell_rings{};
     double shell_depth = 0.96;
     double shell_axial = 1.0;
