@@ -263,11 +263,21 @@ double hyperelastic_update(const Material& m, const Point& go, const std::array<
     s = snew;
     return dep;
 }
-} // namespace
 
-namespace {
 /// The `strength:` block (Johnson-Cook; linear hardening is n = 1, C = 0) into m.
-void read_strength(const r3d::yaml::Node& st, Material& m);
+void read_strength(const r3d::yaml::Node& st, Material& m) {
+    using r3d::yaml::Range;
+    st.expect_keys({"G", "A", "B", "n", "C", "eps_dot0", "m", "Tm", "Tr"});
+    m.G = st.number("G", Range::positive());
+    m.A = st.number("A", Range::positive());
+    m.B = st.number_or("B", 0.0, Range::non_negative());
+    m.n = st.number_or("n", 1.0, Range::positive());
+    m.C = st.number_or("C", 0.0, Range::non_negative());
+    m.eps_dot0 = st.number_or("eps_dot0", 1.0, Range::positive());
+    m.m = st.number_or("m", 1.0, Range::positive());
+    m.Tr = st.number_or("Tr", 293.0, Range::positive());
+    m.Tm = st.number_or("Tm", 1356.0, Range::greater_than(m.Tr));
+}
 } // namespace
 
 Scene read_scene(const std::string& path) {
@@ -336,22 +346,6 @@ Scene read_scene(const std::string& path) {
     m.taylor_quinney = mat.number_or("taylor_quinney", 0.9, Range::closed(0.0, 1.0));
     return s;
 }
-
-namespace {
-void read_strength(const r3d::yaml::Node& st, Material& m) {
-    using r3d::yaml::Range;
-    st.expect_keys({"G", "A", "B", "n", "C", "eps_dot0", "m", "Tm", "Tr"});
-    m.G = st.number("G", Range::positive());
-    m.A = st.number("A", Range::positive());
-    m.B = st.number_or("B", 0.0, Range::non_negative());
-    m.n = st.number_or("n", 1.0, Range::positive());
-    m.C = st.number_or("C", 0.0, Range::non_negative());
-    m.eps_dot0 = st.number_or("eps_dot0", 1.0, Range::positive());
-    m.m = st.number_or("m", 1.0, Range::positive());
-    m.Tr = st.number_or("Tr", 293.0, Range::positive());
-    m.Tm = st.number_or("Tm", 1356.0, Range::greater_than(m.Tr));
-}
-} // namespace
 
 namespace {
 /// The plate in uniaxial strain (README.md, "Plate"): a column of cells along z on the rigid

@@ -46,7 +46,6 @@ struct Cells {
     std::vector<Vec3> centroid;
 };
 
-/// Delaunay of the nodes, keeping the cells whose centroid is inside the object.
 /// The grid's volume: the sum of its tets' signed volumes (m^3).
 double grid_volume(const TetGrid& g) {
     double vol = 0;
@@ -55,6 +54,7 @@ double grid_volume(const TetGrid& g) {
     return vol;
 }
 
+/// Delaunay of the nodes, keeping the cells whose centroid is inside the object.
 Cells inside_cells(const Domain& d, const NodeSet& nodes, MeshStats& st) {
     Cells c;
     const std::vector<std::int32_t> all = delaunay_tets(nodes.x);

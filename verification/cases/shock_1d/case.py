@@ -164,7 +164,7 @@ def run_hel(ctx, p):
     return res
 
 
-def plate_material(material, eos="mie_gruneisen", strength="none"):
+def plate_material(material, strength="none"):
     """The `material:` block of an r3d-axisym plate with the constants of
     eos_lab/materials/<material>.yaml: the Steinberg EOS, no strength or perfectly plastic (G0,
     Y0)."""
@@ -174,8 +174,6 @@ def plate_material(material, eos="mie_gruneisen", strength="none"):
     mg = {k: v(mat["mie_gruneisen"], k) for k in ("C0", "S1", "S2", "S3", "gamma0", "b")}
     if mg["S2"] != 0 or mg["S3"] != 0:
         raise r3dverif.RunError(f"{material}: the 1D plate has no S2, S3 terms")
-    if eos != "mie_gruneisen":
-        raise r3dverif.RunError(f"plate_material: eos {eos!r} is not used here")
     text = (f"material:\n  rho0: {v(mat['ambient'], 'rho0'):.17g}\n"
             f"  eos: {{type: mie_gruneisen, C0: {mg['C0']:.17g}, S1: {mg['S1']:.17g}, "
             f"gamma0: {mg['gamma0']:.17g}, b: {mg['b']:.17g}}}\n")
