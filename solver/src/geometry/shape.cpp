@@ -2,6 +2,7 @@
 #include "r3d/geometry/shape.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -412,20 +413,43 @@ double estimate_volume(const Shape& s, double cells) {
     const Vec3 sz = bb.size();
     if (sz.x > 1e200 || sz.y > 1e200 || sz.z > 1e200)
         throw std::invalid_argument("estimate_volume: the shape is unbounded");
-    const double h = std::cbrt(sz.x * sz.y * sz.z / cells);
-    const auto nx = static_cast<long>(std::ceil(sz.x / h)) + 1;
-    const auto ny = static_cast<long>(std::ceil(sz.y / h)) + 1;
-    const auto nz = static_cast<long>(std::ceil(sz.z / h)) + 1;
-    std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
-    const Vec3 o = bb.lo - Vec3{0.5 * h, 0.5 * h, 0.5 * h};
+    if (!(sz.x > 0 && sz.y > 0 && sz.z > 0))
+        return 0.0; // flat: no volume (and no cube side to weight by)
+    // Cubes of side h, one more per axis than the box needs (centres from lo to past hi).
+    const double hc = std::cbrt(sz.x * sz.y * sz.z / cells);
+    std::array<double, 3> e{sz.x, sz.y, sz.z}, step{hc, hc, hc};
+    std::array<long, 3> n{};
+    for (int a = 0; a < 3; ++a)
+        n[a] = static_cast<long>(std::ceil(e[a] / hc)) + 1;
+    if (static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]) >
+        8 * cells) {
+        // A box thin along an axis would need far more cubes than `cells` (a 1e12 m sliver of
+        // 0.01 m: 2e11 at 2e4 cells): boxes instead, at least 8 across every axis, the rest of
+        // the count spread over the longer axes, each axis divided exactly.
+        std::array<int, 3> order{0, 1, 2};
+        std::sort(order.begin(), order.end(), [&](int x, int y) { return e[x] < e[y]; });
+        double left = cells, prod = sz.x * sz.y * sz.z;
+        for (int m = 3, k = 0; k < 3; ++k, --m) {
+            const int a = order[static_cast<std::size_t>(k)];
+            const double side = std::pow(prod / left, 1.0 / m);
+            const double na = std::max(8.0, std::round(e[a] / side));
+            step[a] = e[a] / na;
+            n[a] = static_cast<long>(na) + 1;
+            left = std::max(1.0, left / na);
+            prod /= e[a];
+        }
+    }
+    const double h = std::min({step[0], step[1], step[2]}); // the partial-volume width
+    std::vector<double> slab(static_cast<std::size_t>(n[2]), 0.0);
+    const Vec3 o = bb.lo - Vec3{0.5 * step[0], 0.5 * step[1], 0.5 * step[2]};
 #pragma omp parallel for schedule(dynamic)
-    for (long k = 0; k < nz; ++k) {
+    for (long k = 0; k < n[2]; ++k) {
         double sum = 0;
-        for (long j = 0; j < ny; ++j)
-            for (long i = 0; i < nx; ++i) {
-                const Vec3 x =
-                    o + Vec3{(static_cast<double>(i) + 0.5) * h, (static_cast<double>(j) + 0.5) * h,
-                             (static_cast<double>(k) + 0.5) * h};
+        for (long j = 0; j < n[1]; ++j)
+            for (long i = 0; i < n[0]; ++i) {
+                const Vec3 x = o + Vec3{(static_cast<double>(i) + 0.5) * step[0],
+                                        (static_cast<double>(j) + 0.5) * step[1],
+                                        (static_cast<double>(k) + 0.5) * step[2]};
                 sum += clampd(0.5 - s.sdf(x) / h, 0.0, 1.0);
             }
         slab[static_cast<std::size_t>(k)] = sum;
@@ -433,7 +457,7 @@ double estimate_volume(const Shape& s, double cells) {
     double total = 0;
     for (double v : slab)
         total += v;
-    return total * h * h * h;
+    return total * step[0] * step[1] * step[2];
 }
 
 } // namespace r3d::geometry

@@ -66,6 +66,19 @@ TEST(Shape, EstimateVolumeOfCylinderWithHole) {
     EXPECT_TRUE(Close(estimate_volume(*c, 2e6), exact, {.rel = 2e-3}));
 }
 
+TEST(Shape, EstimateVolumeOfAThinSliverAndAFlatBox) {
+    // Cubes of the volume's side would number 2e11 here (found by fuzzing `mesh improve` with a
+    // node at 1e20 m): boxes 8 across the thin axes instead. The cells centred on the four long
+    // edges weigh 1/2 for 1/4 inside, so the estimate is high by 4 (1/4) / 8^2 = 1.6 %.
+    auto sliver = make_box({0, 0, 0}, {1e12, 0.01, 0.01});
+    EXPECT_TRUE(Close(estimate_volume(*sliver, 2e4), 1e8 * (1 + 1.0 / 64), {.rel = 2e-3}));
+    auto plate = make_box({0, 0, 0}, {1.0, 1.0, 1e-7}); // cubes of 1.7e-4 m: 7e7 of them
+    EXPECT_TRUE(Close(estimate_volume(*plate, 2e4), 1e-7, {.rel = 0.01}));
+    // Two boxes meeting in a face: a flat intersection, no volume.
+    auto face = make_intersection({make_box({0, 0, 0}, {1, 1, 1}), make_box({1, 0, 0}, {2, 1, 1})});
+    EXPECT_EQ(estimate_volume(*face, 2e4), 0.0);
+}
+
 TEST(ShapeYaml, ParsesCsgAndNamesBadFields) {
     auto n = r3d::yaml::Node::load_string(R"(
 difference:
