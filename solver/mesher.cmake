@@ -150,6 +150,8 @@ string(SUBSTRING "${_inv}" 0 ${_cut} _short)
 file(WRITE ${_gd}/truncated.msh "${_short}$Elements\n2\n1 4 2 1 1 1 2 4 3\n")
 string(REPLACE "3 0 1 0" "3 0 one 0" _bad "${_inv}")
 file(WRITE ${_gd}/malformed.msh "${_bad}")
+string(REPLACE "2 1 0 0" "2 1e20 0 0" _needle "${_inv}")
+file(WRITE ${_gd}/needle.msh "${_needle}")
 add_test(NAME reactor3d_mesh_quality_missing_node
          COMMAND ${_xf} "missing_node.msh:14: a tetrahedron refers to node tag 9, which is not in \\$Nodes"
                  $<TARGET_FILE:reactor3d> mesh quality ${_gd}/missing_node.msh)
@@ -159,9 +161,13 @@ add_test(NAME reactor3d_mesh_quality_truncated
 add_test(NAME reactor3d_mesh_improve_malformed
          COMMAND ${_xf} "malformed.msh:8: expected three node coordinates"
                  $<TARGET_FILE:reactor3d> mesh improve ${_gd}/malformed.msh -o ${_gd}/never.msh)
+# A node 1e20 m away (found by fuzzing: improve hung sampling its edges): refused on reading.
+add_test(NAME reactor3d_mesh_improve_needle
+         COMMAND ${_xf} "needle.msh: tet 1 is degenerate: volume 1.66667e\\+19 m\\^3 is [0-9.]+e-40 of a regular tetrahedron of its size"
+                 $<TARGET_FILE:reactor3d> mesh improve ${_gd}/needle.msh -o ${_gd}/never.msh)
 set_tests_properties(reactor3d_mesh_self_intersecting_stl reactor3d_mesh_quality_missing_node
                      reactor3d_mesh_quality_truncated reactor3d_mesh_improve_malformed
-                     PROPERTIES LABELS unit)
+                     reactor3d_mesh_improve_needle PROPERTIES LABELS unit)
 set_tests_properties(reactor3d_mesh_missing_file reactor3d_mesh_quality_duplicate
                      reactor3d_mesh_quality_inverted_repaired PROPERTIES LABELS unit)
 r3d_add_gtest(NAME test_mesher_full

@@ -238,6 +238,20 @@ CheckResult check_and_repair(TetGrid& g, const std::string& name) {
             signed_volume(g.corner(t, 0), g.corner(t, 1), g.corner(t, 2), g.corner(t, 3));
         if (v == 0.0)
             throw std::runtime_error(fmt::format("{}: tet {} has zero volume", name, t + 1));
+        // A needle or sliver whose volume is a vanishing part of its size's regular tet (say one
+        // node 1e20 m away: `mesh improve` would then sample 1e15 points along its edges).
+        double l2 = 0;
+        for (int i = 0; i < 4; ++i)
+            for (int j = i + 1; j < 4; ++j) {
+                const Vec3 e = g.corner(t, i) - g.corner(t, j);
+                l2 += dot(e, e);
+            }
+        const double v_regular = std::pow(l2 / 6.0, 1.5) / (6.0 * std::sqrt(2.0));
+        if (!(std::abs(v) >= 1e-12 * v_regular))
+            throw std::runtime_error(fmt::format(
+                "{}: tet {} is degenerate: volume {:.6g} m^3 is {:.3g} of a regular tetrahedron "
+                "of its size (edges rms {:.6g} m; below 1e-12 is refused)",
+                name, t + 1, std::abs(v), std::abs(v) / v_regular, std::sqrt(l2 / 6.0)));
         if (v < 0) {
             std::swap(g.tets[4 * t + 2], g.tets[4 * t + 3]);
             ++res.inverted_fixed;
