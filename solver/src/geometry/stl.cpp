@@ -19,10 +19,6 @@
 
 namespace r3d::geometry {
 
-namespace {
-
-/// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5); `region`
-/// is 0 for the face, 1..3 for edges ab, bc, ca, 4..6 for vertices a, b, c.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region) {
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
     const double d1 = dot(ab, ap), d2 = dot(ac, ap);
@@ -61,6 +57,8 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
     region = 0;
     return a + ab * (vb * den) + ac * (vc * den);
 }
+
+namespace {
 
 std::int64_t edge_key(int a, int b) {
     return (static_cast<std::int64_t>(std::min(a, b)) << 32) | std::max(a, b);

@@ -68,6 +68,10 @@ MeshCli::MeshCli(CLI::App& app) {
     improve_->add_flag("--no-redistribute", no_redistribute_,
                        "Only flips and smoothing (keep the input's connectivity where it is not "
                        "improved)");
+    improve_->add_flag("--lift", lift_,
+                       "Move the boundary nodes on smooth parts onto the smooth surface through "
+                       "the input's boundary nodes (cubic PN triangles), winning back the volume "
+                       "its facets' chords lose");
 
     reactor_ = mesh_->add_subcommand("reactor-geometry",
                                      "Write the mesher scene of a TOPAZ-II-class reactor (issue 8; "
@@ -134,6 +138,7 @@ int MeshCli::run() {
         ImproveOptions o;
         o.optimise.passes = passes_;
         o.redistribute = !no_redistribute_;
+        o.lift = lift_;
         o.relax.max_steps = relax_steps_;
         const MeshResult res = improve_mesh(g, o);
         write_mesh(out_, res.grid);

@@ -864,6 +864,201 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
     return best;
 }
 
+/// `mesh improve --lift`: the output's boundary nodes on smooth parts moved from the input's flat
+/// facets onto a smooth surface through the input's boundary nodes, so that the new boundary
+/// faces are chords of that surface rather than chords of the facets. Each facet becomes the
+/// cubic triangle of its corners and their normals (the "PN triangle" of Vlachos, Peters, Boyd
+/// & Mitchell, I3D 2001): an edge's two inner control points are its 1/3 and 2/3 points moved
+/// onto the tangent plane of the nearer corner, the centre point is the mean of those six moved
+/// away from the corners' mean by half their difference. It passes through the corners, is
+/// tangent to their normals there, and two facets sharing an edge share its curve. A corner's
+/// normal is the angle-weighted mean of the facets at it that lie within 25 degrees of the facet
+/// (so a rim's lateral and cap facets keep their own). Nodes on features of the output (their
+/// boundary faces more than 25 degrees from their mean normal) stay. A lift is taken, or halved
+/// up to twice, only if no tet of the node's ball inverts and the ball's worst Q falls by no more
+/// than 0.01 and not below the mesh's worst before the lift. Returns the number of nodes moved.
+std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int32_t>& bf,
+                                   TetGrid& g) {
+    constexpr double kCos25 = 0.9063;
+    const std::size_t nf = bf.size() / 3;
+    if (nf == 0)
+        return 0;
+    const auto corner = [&](std::size_t f, int k) {
+        return in.node(static_cast<std::size_t>(bf[3 * f + static_cast<std::size_t>(k)]));
+    };
+    // Facet normals, and the facets at each input node.
+    std::vector<Vec3> fn(nf);
+    std::unordered_map<std::int32_t, std::vector<std::size_t>> at;
+    for (std::size_t f = 0; f < nf; ++f) {
+        fn[f] =
+            geometry::normalized(cross(corner(f, 1) - corner(f, 0), corner(f, 2) - corner(f, 0)));
+        for (int k = 0; k < 3; ++k)
+            at[bf[3 * f + static_cast<std::size_t>(k)]].push_back(f);
+    }
+    const auto angle_at = [&](std::size_t f, std::int32_t v) {
+        int k = 0;
+        while (bf[3 * f + static_cast<std::size_t>(k)] != v)
+            ++k;
+        const Vec3 p = corner(f, k);
+        const Vec3 e1 = geometry::normalized(corner(f, (k + 1) % 3) - p);
+        const Vec3 e2 = geometry::normalized(corner(f, (k + 2) % 3) - p);
+        return std::acos(std::clamp(dot(e1, e2), -1.0, 1.0));
+    };
+    std::vector<Vec3> cn(3 * nf);
+    for (std::size_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::int32_t v = bf[3 * f + static_cast<std::size_t>(k)];
+            Vec3 sum{};
+            for (std::size_t o : at[v])
+                if (dot(fn[o], fn[f]) >= kCos25)
+                    sum += angle_at(o, v) * fn[o];
+            cn[3 * f + static_cast<std::size_t>(k)] = geometry::normalized(sum);
+        }
+    // The facets by grid cell (cells as large as the largest facet's box, each facet in every
+    // cell its box meets), for the facet under a node.
+    double cell = 0;
+    for (std::size_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k)
+            cell = std::max(cell, norm(corner(f, k) - corner(f, (k + 1) % 3)));
+    const auto key = [cell](const Vec3& x, int dx = 0, int dy = 0, int dz = 0) {
+        const auto c = [cell](double u, int d) {
+            return static_cast<std::int64_t>(std::floor(u / cell)) + d;
+        };
+        return (c(x.x, dx) * 73856093) ^ (c(x.y, dy) * 19349663) ^ (c(x.z, dz) * 83492791);
+    };
+    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+    for (std::size_t f = 0; f < nf; ++f) {
+        Vec3 c = (corner(f, 0) + corner(f, 1) + corner(f, 2)) * (1.0 / 3.0);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz)
+                    grid[key(c, dx, dy, dz)].push_back(f);
+    }
+    // The cubic triangle of facet f at barycentric weights l (of its corners 0, 1, 2).
+    const auto pn_point = [&](std::size_t f, const std::array<double, 3>& l) {
+        std::array<Vec3, 3> p{corner(f, 0), corner(f, 1), corner(f, 2)};
+        std::array<Vec3, 3> n{cn[3 * f], cn[3 * f + 1], cn[3 * f + 2]};
+        // inner[i][j]: the control point of edge ij next to corner i.
+        const auto inner = [&](int i, int j) {
+            const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+            return (2.0 * p[ui] + p[uj] - dot(p[uj] - p[ui], n[ui]) * n[ui]) * (1.0 / 3.0);
+        };
+        const Vec3 b210 = inner(0, 1), b120 = inner(1, 0), b021 = inner(1, 2), b012 = inner(2, 1),
+                   b102 = inner(2, 0), b201 = inner(0, 2);
+        const Vec3 e = (b210 + b120 + b021 + b012 + b102 + b201) * (1.0 / 6.0);
+        const Vec3 vm = (p[0] + p[1] + p[2]) * (1.0 / 3.0);
+        const Vec3 b111 = e + (e - vm) * 0.5;
+        const double u = l[0], v = l[1], w = l[2];
+        return p[0] * (u * u * u) + p[1] * (v * v * v) + p[2] * (w * w * w) +
+               b210 * (3 * u * u * v) + b120 * (3 * u * v * v) + b021 * (3 * v * v * w) +
+               b012 * (3 * v * w * w) + b102 * (3 * u * w * w) + b201 * (3 * u * u * w) +
+               b111 * (6 * u * v * w);
+    };
+    // The output's boundary nodes, their faces' normals, and their balls.
+    const std::vector<std::int32_t> obf = boundary_faces(g);
+    std::unordered_map<std::int32_t, std::vector<Vec3>> normals;
+    for (std::size_t f = 0; f < obf.size(); f += 3) {
+        const Vec3 a = g.node(static_cast<std::size_t>(obf[f])),
+                   b = g.node(static_cast<std::size_t>(obf[f + 1])),
+                   c = g.node(static_cast<std::size_t>(obf[f + 2]));
+        const Vec3 nrm = geometry::normalized(cross(b - a, c - a));
+        for (std::size_t k = 0; k < 3; ++k)
+            normals[obf[f + k]].push_back(nrm);
+    }
+    std::unordered_map<std::int32_t, std::vector<std::size_t>> ball;
+    for (std::size_t t = 0; t < g.num_tets(); ++t)
+        for (std::size_t k = 0; k < 4; ++k)
+            if (normals.count(g.tets[4 * t + k]))
+                ball[g.tets[4 * t + k]].push_back(t);
+    const auto worst = [&g](const std::vector<std::size_t>& tets, bool& inverted) {
+        double q = 1;
+        for (std::size_t t : tets) {
+            const Vec3 a = g.corner(t, 0), b = g.corner(t, 1), c = g.corner(t, 2),
+                       d = g.corner(t, 3);
+            inverted = inverted || !(signed_volume(a, b, c, d) > 0);
+            q = std::min(q, radius_ratio(a, b, c, d));
+        }
+        return q;
+    };
+    std::vector<std::int32_t> order;
+    for (const auto& [v, ns] : normals)
+        order.push_back(v);
+    std::sort(order.begin(), order.end()); // deterministic
+    const std::vector<double> q_all = tet_qualities(g);
+    const double q_floor = q_all.empty() ? 0.0 : *std::min_element(q_all.begin(), q_all.end());
+    std::size_t moved = 0;
+    for (std::int32_t v : order) {
+        const auto& ns = normals[v];
+        Vec3 mean{};
+        for (const Vec3& n : ns)
+            mean += n;
+        mean = geometry::normalized(mean);
+        if (std::any_of(ns.begin(), ns.end(), [&](const Vec3& n) { return dot(n, mean) < kCos25; }))
+            continue; // on a feature
+        const Vec3 x = g.node(static_cast<std::size_t>(v));
+        // The facet under the node: the nearest one whose normal agrees with the node's.
+        double best = 1e300;
+        std::size_t bf_best = nf;
+        Vec3 foot{};
+        const auto it = grid.find(key(x));
+        if (it == grid.end())
+            continue;
+        for (std::size_t f : it->second) {
+            if (dot(fn[f], mean) < kCos25)
+                continue;
+            int region = 0;
+            const Vec3 c =
+                geometry::closest_on_triangle(x, corner(f, 0), corner(f, 1), corner(f, 2), region);
+            const double dist = norm(c - x);
+            if (dist < best) {
+                best = dist;
+                bf_best = f;
+                foot = c;
+            }
+        }
+        if (bf_best == nf)
+            continue;
+        // Barycentric weights of the foot point.
+        const Vec3 a = corner(bf_best, 0), e0 = corner(bf_best, 1) - a, e1 = corner(bf_best, 2) - a,
+                   ep = foot - a;
+        const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(ep, e0),
+                     d21 = dot(ep, e1), den = d00 * d11 - d01 * d01;
+        if (!(den > 0))
+            continue;
+        const double l1 = std::clamp((d11 * d20 - d01 * d21) / den, 0.0, 1.0);
+        const double l2 = std::clamp((d00 * d21 - d01 * d20) / den, 0.0, 1.0 - l1);
+        const Vec3 target = pn_point(bf_best, {1.0 - l1 - l2, l1, l2});
+        auto& tets = ball[v];
+        bool inv0 = false;
+        const double q0 = worst(tets, inv0);
+        for (double frac : {1.0, 0.5, 0.25}) {
+            g.set_node(static_cast<std::size_t>(v), x + (target - x) * frac);
+            bool inv = false;
+            const double q = worst(tets, inv);
+            if (!inv && q >= std::min(q0, std::max(q0 - 0.01, q_floor))) {
+                ++moved;
+                break;
+            }
+            g.set_node(static_cast<std::size_t>(v), x);
+        }
+    }
+    return moved;
+}
+
+/// The lift, logged with the volume before and after (as fractions of the input's).
+void lift_and_report(const TetGrid& in, const std::vector<std::int32_t>& bf, TetGrid& g,
+                     double vol_in, const std::string& name) {
+    if (g.num_tets() == 0)
+        return;
+    const double before = grid_volume(g) / vol_in - 1.0;
+    const std::size_t moved = lift_to_smooth_surface(in, bf, g);
+    const std::vector<double> q = tet_qualities(g);
+    log::info("improve: candidate '{}': lifted {} boundary nodes onto the smooth surface through "
+              "the input's; volume {:+.2f} % -> {:+.2f} % of the input's, Q min {:.4f}",
+              name, moved, 100 * before, 100 * (grid_volume(g) / vol_in - 1.0),
+              *std::min_element(q.begin(), q.end()));
+}
+
 } // namespace
 
 MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
@@ -1049,6 +1244,9 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         // meets the tolerance, those changing the volume by no more than the in-place one are
         // eligible too.
         const double vol_in = grid_volume(in);
+        if (opt.lift)
+            for (Candidate& c : cands)
+                lift_and_report(in, bf, c.grid, vol_in, c.name);
         std::vector<double> volume_change(cands.size(), 0.0), node_change(cands.size(), 0.0);
         std::vector<std::size_t> off_surface(cands.size(), 0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -1113,6 +1311,8 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         const auto t0 = std::chrono::steady_clock::now();
         st.optimise = optimise(g, boundary_constraints(g), opt.optimise);
         st.t_optimise = seconds_since(t0);
+        if (opt.lift)
+            lift_and_report(in, bf, g, grid_volume(in), "input");
     }
     res.grid = std::move(g);
     st.t_total = seconds_since(t_start);

@@ -27,5 +27,8 @@ void write_stl(const std::string& path, const TriangleSoup& soup);
 /// A closed surface as a solid; throws std::runtime_error for any of the defects above.
 ShapePtr make_stl_solid(TriangleSoup soup, const std::string& name);
 ShapePtr load_stl(const std::string& path);
+/// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5); `region`
+/// is 0 for the face, 1..3 for edges ab, bc, ca, 4..6 for vertices a, b, c.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region);
 
 } // namespace r3d::geometry

@@ -32,7 +32,7 @@ private:
     CLI::App* reactor_ = nullptr;
     ReactorParams reactor_params_;
     std::string scene_, out_, in_, quality_scene_;
-    bool json_ = false, no_opt_ = false, no_redistribute_ = false;
+    bool json_ = false, no_opt_ = false, no_redistribute_ = false, lift_ = false;
     int passes_ = 8;
     int relax_steps_ = 300;
 };

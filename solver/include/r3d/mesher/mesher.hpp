@@ -80,6 +80,10 @@ struct ImproveOptions {
     /// it, those changing the volume by no more than the in-place one are eligible instead.
     double volume_tolerance = 0.02;
     double node_tolerance = 0.10;
+    /// After the choice, move the boundary nodes on smooth parts from the input's facets onto
+    /// the smooth surface through the input's boundary nodes (cubic PN triangles from its
+    /// normals; `--lift`): the volume lost to the facets' chords is won back.
+    bool lift = false;
     RelaxOptions relax;
     OptimiseOptions optimise;
 };

@@ -24,6 +24,11 @@ struct TetGrid {
         y.push_back(p.y);
         z.push_back(p.z);
     }
+    void set_node(std::size_t i, const geometry::Vec3& p) {
+        x[i] = p.x;
+        y[i] = p.y;
+        z[i] = p.z;
+    }
 };
 
 } // namespace r3d::mesher
