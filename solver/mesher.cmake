@@ -90,12 +90,13 @@ set_tests_properties(reactor3d_mesh_improve_small PROPERTIES LABELS unit
                      DEPENDS reactor3d_mesh_small_cylinder
                      PASS_REGULAR_EXPRESSION "\"inverted\": 0")
 # --lift: the boundary nodes back from the chords of gmsh's facets onto the smooth surface through
-# its nodes (the committed gmsh 3k cylinder; its kept candidate loses -1.69 % without).
+# its nodes (the committed gmsh 3k cylinder; its re-sampled candidate loses -1.69 % without, under
+# 1 % with: measured -0.67 %; the figures are Mesher.ImproveLiftPutsTheNewBoundaryNodesBack...).
 add_test(NAME reactor3d_mesh_improve_lift
          COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_md}/gmsh_cylinder_3k.msh
                  -o ${CMAKE_CURRENT_BINARY_DIR}/gmsh_3k_lifted.msh --lift)
 set_tests_properties(reactor3d_mesh_improve_lift PROPERTIES LABELS unit
-    PASS_REGULAR_EXPRESSION "candidate 'resampled': lifted [0-9]+ boundary nodes onto the smooth surface through the input's; volume -1\\.69 % -> -0\\.6[0-9] % of the input's")
+    PASS_REGULAR_EXPRESSION "candidate 'resampled': lifted [0-9]+ boundary nodes onto the smooth surface through the input's; volume -1\\.[0-9]+ % -> -0\\.[0-9]+ % of the input's")
 # A coarse external mesh whose improved version loses volume: Gmsh's unoptimised rod with about
 # two elements across its radius (the stability case's 1.2 mm mesh). The in-place candidate is
 # kept and loses 2.41 % of the volume, beyond the 2 % tolerance: a warning says so.

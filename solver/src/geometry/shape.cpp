@@ -417,15 +417,15 @@ double estimate_volume(const Shape& s, double cells) {
         return 0.0; // flat: no volume (and no cube side to weight by)
     // Cubes of side h, one more per axis than the box needs (centres from lo to past hi).
     const double hc = std::cbrt(sz.x * sz.y * sz.z / cells);
-    std::array<double, 3> e{sz.x, sz.y, sz.z}, step{hc, hc, hc};
-    std::array<long, 3> n{};
-    for (int a = 0; a < 3; ++a)
-        n[a] = static_cast<long>(std::ceil(e[a] / hc)) + 1;
-    if (static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]) >
-        8 * cells) {
-        // A box thin along an axis would need far more cubes than `cells` (a 1e12 m sliver of
-        // 0.01 m: 2e11 at 2e4 cells): boxes instead, at least 8 across every axis, the rest of
-        // the count spread over the longer axes, each axis divided exactly.
+    std::array<double, 3> e{sz.x, sz.y, sz.z}, step{hc, hc, hc}, count{};
+    for (std::size_t a = 0; a < 3; ++a)
+        count[a] = std::ceil(e[a] / hc) + 1; // in doubles: an extreme box would overflow a long
+    if (std::min({e[0], e[1], e[2]}) < hc || count[0] * count[1] * count[2] > 8 * cells) {
+        // A box thinner than a cube along an axis: two layers of cubes would count it up to
+        // twice (a 1 x 1 x 0.001 m plate at 2e4 cells: +85 %), and a very thin one would need
+        // far more cubes than `cells` (a 1e12 m sliver of 0.01 m: 2e11). Boxes instead, at
+        // least 8 across every axis, the rest of the count spread over the longer axes, each
+        // axis divided exactly.
         std::array<int, 3> order{0, 1, 2};
         std::sort(order.begin(), order.end(), [&](int x, int y) { return e[x] < e[y]; });
         double left = cells, prod = sz.x * sz.y * sz.z;
@@ -434,11 +434,14 @@ double estimate_volume(const Shape& s, double cells) {
             const double side = std::pow(prod / left, 1.0 / m);
             const double na = std::max(8.0, std::round(e[a] / side));
             step[a] = e[a] / na;
-            n[a] = static_cast<long>(na) + 1;
+            count[a] = na + 1;
             left = std::max(1.0, left / na);
             prod /= e[a];
         }
     }
+    std::array<long, 3> n{};
+    for (std::size_t a = 0; a < 3; ++a)
+        n[a] = static_cast<long>(count[a]);
     const double h = std::min({step[0], step[1], step[2]}); // the partial-volume width
     std::vector<double> slab(static_cast<std::size_t>(n[2]), 0.0);
     const Vec3 o = bb.lo - Vec3{0.5 * step[0], 0.5 * step[1], 0.5 * step[2]};

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <fmt/format.h>
 #include <map>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -870,13 +871,15 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
 /// cubic triangle of its corners and their normals (the "PN triangle" of Vlachos, Peters, Boyd
 /// & Mitchell, I3D 2001): an edge's two inner control points are its 1/3 and 2/3 points moved
 /// onto the tangent plane of the nearer corner, the centre point is the mean of those six moved
-/// away from the corners' mean by half their difference. It passes through the corners, is
-/// tangent to their normals there, and two facets sharing an edge share its curve. A corner's
-/// normal is the angle-weighted mean of the facets at it that lie within 25 degrees of the facet
-/// (so a rim's lateral and cap facets keep their own). Nodes on features of the output (their
+/// away from the corners' mean by half their difference. It passes through the corners and is
+/// tangent to their normals there. A corner's normal is the angle-weighted mean of the facets at
+/// it on the same smooth side (joined through edges where facets meet at under 25 degrees; a
+/// rim's lateral and cap facets keep their own), so two facets across a smooth edge share its
+/// curve. Nodes on features of the output (their
 /// boundary faces more than 25 degrees from their mean normal) stay. A lift is taken, or halved
 /// up to twice, only if no tet of the node's ball inverts and the ball's worst Q falls by no more
-/// than 0.01 and not below the mesh's worst before the lift. Returns the number of nodes moved.
+/// than 0.01 and not below the mesh's worst before the lift (each move by itself: neighbours'
+/// moves may add up, never below that worst). Returns the number of nodes moved.
 std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int32_t>& bf,
                                    TetGrid& g) {
     constexpr double kCos25 = 0.9063;
@@ -904,29 +907,52 @@ std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int
         const Vec3 e2 = geometry::normalized(corner(f, (k + 2) % 3) - p);
         return std::acos(std::clamp(dot(e1, e2), -1.0, 1.0));
     };
+    // One normal per node and smooth side: the facets at a node are grouped through the edges
+    // at it whose two facets meet at under 25 degrees; a group's facets share its angle-weighted
+    // normal, so two facets across a smooth edge share the edge's curve.
     std::vector<Vec3> cn(3 * nf);
-    for (std::size_t f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) {
-            const std::int32_t v = bf[3 * f + static_cast<std::size_t>(k)];
-            Vec3 sum{};
-            for (std::size_t o : at[v])
-                if (dot(fn[o], fn[f]) >= kCos25)
-                    sum += angle_at(o, v) * fn[o];
-            cn[3 * f + static_cast<std::size_t>(k)] = geometry::normalized(sum);
-        }
-    // The facets by grid cell (cells as large as the largest facet's box, each facet in every
-    // cell its box meets), for the facet under a node.
+    for (const auto& [v, fs] : at) {
+        std::vector<std::size_t> group(fs.size());
+        for (std::size_t i = 0; i < fs.size(); ++i)
+            group[i] = i;
+        const auto root = [&group](std::size_t i) {
+            while (group[i] != i)
+                i = group[i] = group[group[i]];
+            return i;
+        };
+        const auto shares_edge = [&](std::size_t f, std::size_t o) {
+            int common = 0;
+            for (std::size_t a = 0; a < 3; ++a)
+                for (std::size_t b = 0; b < 3; ++b)
+                    common += bf[3 * f + a] == bf[3 * o + b];
+            return common == 2; // v and one more node
+        };
+        for (std::size_t i = 0; i < fs.size(); ++i)
+            for (std::size_t j = i + 1; j < fs.size(); ++j)
+                if (dot(fn[fs[i]], fn[fs[j]]) >= kCos25 && shares_edge(fs[i], fs[j]))
+                    group[root(i)] = root(j);
+        std::vector<Vec3> sum(fs.size());
+        for (std::size_t i = 0; i < fs.size(); ++i)
+            sum[root(i)] += angle_at(fs[i], v) * fn[fs[i]];
+        for (std::size_t i = 0; i < fs.size(); ++i)
+            for (std::size_t k = 0; k < 3; ++k)
+                if (bf[3 * fs[i] + k] == v)
+                    cn[3 * fs[i] + k] = geometry::normalized(sum[root(i)]);
+    }
+    // The facets by grid cell (cells as long as the longest facet edge; each facet in the 27
+    // cells round its centroid's, which hold every point within a third of an edge of it).
     double cell = 0;
     for (std::size_t f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k)
             cell = std::max(cell, norm(corner(f, k) - corner(f, (k + 1) % 3)));
     const auto key = [cell](const Vec3& x, int dx = 0, int dy = 0, int dz = 0) {
         const auto c = [cell](double u, int d) {
-            return static_cast<std::int64_t>(std::floor(u / cell)) + d;
+            const double i = std::clamp(std::floor(u / cell), -1e15, 1e15) + d;
+            return static_cast<std::uint64_t>(static_cast<std::int64_t>(i));
         };
-        return (c(x.x, dx) * 73856093) ^ (c(x.y, dy) * 19349663) ^ (c(x.z, dz) * 83492791);
+        return (c(x.x, dx) * 73856093u) ^ (c(x.y, dy) * 19349663u) ^ (c(x.z, dz) * 83492791u);
     };
-    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
     for (std::size_t f = 0; f < nf; ++f) {
         Vec3 c = (corner(f, 0) + corner(f, 1) + corner(f, 2)) * (1.0 / 3.0);
         for (int dx = -1; dx <= 1; ++dx)
@@ -996,27 +1022,28 @@ std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int
         if (std::any_of(ns.begin(), ns.end(), [&](const Vec3& n) { return dot(n, mean) < kCos25; }))
             continue; // on a feature
         const Vec3 x = g.node(static_cast<std::size_t>(v));
-        // The facet under the node: the nearest one whose normal agrees with the node's.
-        double best = 1e300;
+        // The facet under the node: the nearest one (ties to the one whose normal agrees
+        // best with the node's); none within 1e-6 of an edge, or one facing another way: stay.
+        double best = 1e300, best_dot = -2;
         std::size_t bf_best = nf;
         Vec3 foot{};
         const auto it = grid.find(key(x));
         if (it == grid.end())
             continue;
         for (std::size_t f : it->second) {
-            if (dot(fn[f], mean) < kCos25)
-                continue;
             int region = 0;
             const Vec3 c =
                 geometry::closest_on_triangle(x, corner(f, 0), corner(f, 1), corner(f, 2), region);
             const double dist = norm(c - x);
-            if (dist < best) {
-                best = dist;
+            const double agree = dot(fn[f], mean);
+            if (dist < best - 1e-9 * cell || (dist <= best + 1e-9 * cell && agree > best_dot)) {
+                best = std::min(best, dist);
+                best_dot = agree;
                 bf_best = f;
                 foot = c;
             }
         }
-        if (bf_best == nf)
+        if (bf_best == nf || best > 1e-6 * cell || best_dot < kCos25)
             continue;
         // Barycentric weights of the foot point.
         const Vec3 a = corner(bf_best, 0), e0 = corner(bf_best, 1) - a, e1 = corner(bf_best, 2) - a,
@@ -1036,7 +1063,7 @@ std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int
             bool inv = false;
             const double q = worst(tets, inv);
             if (!inv && q >= std::min(q0, std::max(q0 - 0.01, q_floor))) {
-                ++moved;
+                moved += norm(target - x) > 1e-12 * cell; // input nodes stay where they are
                 break;
             }
             g.set_node(static_cast<std::size_t>(v), x);
@@ -1245,8 +1272,15 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         // eligible too.
         const double vol_in = grid_volume(in);
         if (opt.lift)
-            for (Candidate& c : cands)
+            for (Candidate& c : cands) {
                 lift_and_report(in, bf, c.grid, vol_in, c.name);
+                const std::vector<double> q = tet_qualities(c.grid); // logged below as lifted
+                if (!q.empty()) {
+                    c.opt.q_min_after = *std::min_element(q.begin(), q.end());
+                    c.opt.q_mean_after =
+                        std::accumulate(q.begin(), q.end(), 0.0) / static_cast<double>(q.size());
+                }
+            }
         std::vector<double> volume_change(cands.size(), 0.0), node_change(cands.size(), 0.0);
         std::vector<std::size_t> off_surface(cands.size(), 0);
         for (std::size_t k = 0; k < cands.size(); ++k) {

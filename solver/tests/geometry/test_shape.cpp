@@ -74,6 +74,10 @@ TEST(Shape, EstimateVolumeOfAThinSliverAndAFlatBox) {
     EXPECT_TRUE(Close(estimate_volume(*sliver, 2e4), 1e8 * (1 + 1.0 / 64), {.rel = 2e-3}));
     auto plate = make_box({0, 0, 0}, {1.0, 1.0, 1e-7}); // cubes of 1.7e-4 m: 7e7 of them
     EXPECT_TRUE(Close(estimate_volume(*plate, 2e4), 1e-7, {.rel = 0.01}));
+    // Thinner than a cube but not by much (cube side 3.7e-3 m): two layers of cubes counted it
+    // as 1.85e-3 m^3.
+    auto sheet = make_box({0, 0, 0}, {1.0, 1.0, 1e-3});
+    EXPECT_TRUE(Close(estimate_volume(*sheet, 2e4), 1e-3, {.rel = 0.01}));
     // Two boxes meeting in a face: a flat intersection, no volume.
     auto face = make_intersection({make_box({0, 0, 0}, {1, 1, 1}), make_box({1, 0, 0}, {2, 1, 1})});
     EXPECT_EQ(estimate_volume(*face, 2e4), 0.0);

@@ -31,6 +31,7 @@ TEST(Mesher, CylinderIsWatertightGoodAndHasItsVolume) {
     // Measured 0.901 / 0.656 (the same scene as tests/mesher/data/small.yaml); floors leave room.
     EXPECT_GT(q.q_mean, 0.88);
     EXPECT_GT(q.q_min, 0.55);
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
     EXPECT_GT(r.stats.boundary_faces, 300u);
     // Chords of the rims cut a little off: within 3 % of pi r^2 L at h = 0.15 (3 h / R = 0.9).
     EXPECT_TRUE(Close(q.volume, std::numbers::pi * 0.25 * 2, {.rel = 0.03}));

@@ -75,8 +75,8 @@ ShapePtr make_rotated(ShapePtr s, const Vec3& c, const Vec3& axis, double angle)
 
 /// Volume of {sdf < 0} by midpoint integration on a grid of about `cells` cells, with a linear
 /// partial-volume weight clamp(1/2 - sdf/h) per cell (m^3; error ~1e-4 relative for 8e6 cells).
-/// A bounding box too thin for cubes of its volume's side gets boxes, at least 8 across each
-/// axis (a coarser estimate: a thin box is high by ~1.6 %); a flat one has volume 0.
+/// A bounding box thinner along an axis than cubes of its volume's side gets boxes, at least 8
+/// across each axis (a box-shaped solid is then high by ~1.6 %: its edges); a flat one has 0.
 double estimate_volume(const Shape& s, double cells = 8e6);
 
 } // namespace r3d::geometry
