@@ -160,6 +160,13 @@ string(REPLACE "3 0 1 0" "3 0 one 0" _bad "${_inv}")
 file(WRITE ${_gd}/malformed.msh "${_bad}")
 string(REPLACE "2 1 0 0" "2 1e20 0 0" _needle "${_inv}")
 file(WRITE ${_gd}/needle.msh "${_needle}")
+# Two well-shaped pairs of tets 3e6 m apart: the reader takes them, improve must not fill the
+# 3e6 m box with lattice sites (found by fuzzing: it hung).
+file(WRITE ${_gd}/far_apart.msh "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n10\n"
+     "1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 0 0 -1\n"
+     "6 3e6 0 0\n7 3000001 0 0\n8 3e6 1 0\n9 3e6 0 1\n10 3e6 0 -1\n$EndNodes\n"
+     "$Elements\n4\n1 4 2 1 1 1 2 3 4\n2 4 2 1 1 1 3 2 5\n"
+     "3 4 2 1 1 6 7 8 9\n4 4 2 1 1 6 8 7 10\n$EndElements\n")
 add_test(NAME reactor3d_mesh_quality_missing_node
          COMMAND ${_xf} "missing_node.msh:14: a tetrahedron refers to node tag 9, which is not in \\$Nodes"
                  $<TARGET_FILE:reactor3d> mesh quality ${_gd}/missing_node.msh)
@@ -173,6 +180,10 @@ add_test(NAME reactor3d_mesh_improve_malformed
 add_test(NAME reactor3d_mesh_improve_needle
          COMMAND ${_xf} "needle.msh: tet 1 is degenerate: volume 1.66667e\\+19 m\\^3 is [0-9.]+e-40 of a regular tetrahedron of its size"
                  $<TARGET_FILE:reactor3d> mesh improve ${_gd}/needle.msh -o ${_gd}/never.msh)
+add_test(NAME reactor3d_mesh_improve_far_apart
+         COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_gd}/far_apart.msh -o ${_gd}/far_apart_improved.msh)
+set_tests_properties(reactor3d_mesh_improve_far_apart PROPERTIES LABELS unit TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "candidates 'lattice' and 'resampled' skipped: the input fills [0-9.e+-]+ of its bounding box \\(3e\\+06 x 1 x 2 m\\)")
 set_tests_properties(reactor3d_mesh_self_intersecting_stl reactor3d_mesh_quality_missing_node
                      reactor3d_mesh_quality_truncated reactor3d_mesh_improve_malformed
                      reactor3d_mesh_improve_needle PROPERTIES LABELS unit)

@@ -123,6 +123,8 @@ Features find_features(const Shape& s, const FeatureOptions& opt) {
     if (sz.x > 1e200 || sz.y > 1e200 || sz.z > 1e200)
         throw std::invalid_argument("the solid is unbounded (a half-space not intersected "
                                     "with a bounded shape)");
+    if (f.atoms.size() < 2)
+        return f; // a curve is where two atoms meet: none to find (an STL solid has no atoms)
     const double scale = std::max(sz.x, std::max(sz.y, sz.z));
     const double hp = opt.probe;
     const double step = opt.step;

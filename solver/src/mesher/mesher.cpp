@@ -1218,7 +1218,18 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         }
         // (c) The input's boundary nodes and a BCC lattice inside with as many nodes as the
         // input has interior nodes (the mesher's own interior), relaxed near the boundary.
-        if (opt.lattice && n_interior > 0) {
+        // Candidates (c) and (d) fill the input's bounding box with a lattice and keep what is
+        // inside: an object that fills a vanishing part of its box (two parts 3e6 m apart,
+        // found by fuzzing) would cost the box's volume in lattice sites.
+        const geometry::Vec3 box = d.bounds().size();
+        const double box_ratio = box.x * box.y * box.z / grid_volume(in);
+        const bool lattice_fits = box_ratio <= 1000;
+        if (!lattice_fits)
+            log::info("improve: candidates 'lattice' and 'resampled' skipped: the input fills "
+                      "{:.3g} of its bounding box ({:.6g} x {:.6g} x {:.6g} m), more than 1000 "
+                      "times its volume in lattice sites",
+                      1 / box_ratio, box.x, box.y, box.z);
+        if (opt.lattice && n_interior > 0 && lattice_fits) {
             const double vol = grid_volume(in);
             double a = std::cbrt(2.0 * vol / static_cast<double>(n_interior));
             std::vector<Vec3> lattice;
@@ -1253,7 +1264,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         // (d) The input's boundary re-sampled as the mesher samples a CSG object (feature
         // polylines, Poisson-disk surface, BCC interior) at the input's node count: the
         // mesher's own pipeline with the input's surface as its geometry.
-        if (opt.resample) {
+        if (opt.resample && lattice_fits) {
             const auto t0 = std::chrono::steady_clock::now();
             double a = 0;
             PlacementOptions po;
