@@ -875,11 +875,11 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
 /// tangent to their normals there. A corner's normal is the angle-weighted mean of the facets at
 /// it on the same smooth side (joined through edges where facets meet at under 25 degrees; a
 /// rim's lateral and cap facets keep their own), so two facets across a smooth edge share its
-/// curve. Nodes on features of the output (their
-/// boundary faces more than 25 degrees from their mean normal) stay. A lift is taken, or halved
-/// up to twice, only if no tet of the node's ball inverts and the ball's worst Q falls by no more
-/// than 0.01 and not below the mesh's worst before the lift (each move by itself: neighbours'
-/// moves may add up, never below that worst). Returns the number of nodes moved.
+/// curve. Nodes on features of the output (their boundary faces more than 25 degrees from their
+/// mean normal) stay. A lift is taken, or halved up to twice, only if no tet of the node's ball
+/// inverts and the ball's worst Q falls by no more than 0.01 and not below the mesh's worst
+/// before the lift (each move by itself: neighbours' moves may add up, never below that worst).
+/// Returns the number of nodes moved.
 std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int32_t>& bf,
                                    TetGrid& g) {
     constexpr double kCos25 = 0.9063;
@@ -1072,18 +1072,20 @@ std::size_t lift_to_smooth_surface(const TetGrid& in, const std::vector<std::int
     return moved;
 }
 
-/// The lift, logged with the volume before and after (as fractions of the input's).
+/// The lift, logged with the volume before and after (as fractions of the input's); the grid's
+/// Q after it goes to `stats` (q_min_after, q_mean_after: what the candidates are logged with).
 void lift_and_report(const TetGrid& in, const std::vector<std::int32_t>& bf, TetGrid& g,
-                     double vol_in, const std::string& name) {
+                     double vol_in, const std::string& name, OptimiseStats& stats) {
     if (g.num_tets() == 0)
         return;
     const double before = grid_volume(g) / vol_in - 1.0;
     const std::size_t moved = lift_to_smooth_surface(in, bf, g);
     const std::vector<double> q = tet_qualities(g);
+    stats.q_min_after = *std::min_element(q.begin(), q.end());
+    stats.q_mean_after = std::accumulate(q.begin(), q.end(), 0.0) / static_cast<double>(q.size());
     log::info("improve: candidate '{}': lifted {} boundary nodes onto the smooth surface through "
               "the input's; volume {:+.2f} % -> {:+.2f} % of the input's, Q min {:.4f}",
-              name, moved, 100 * before, 100 * (grid_volume(g) / vol_in - 1.0),
-              *std::min_element(q.begin(), q.end()));
+              name, moved, 100 * before, 100 * (grid_volume(g) / vol_in - 1.0), stats.q_min_after);
 }
 
 } // namespace
@@ -1216,22 +1218,22 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             }
             cands.push_back(build(std::move(nodes), r0, "redistributed"));
         }
-        // (c) The input's boundary nodes and a BCC lattice inside with as many nodes as the
-        // input has interior nodes (the mesher's own interior), relaxed near the boundary.
         // Candidates (c) and (d) fill the input's bounding box with a lattice and keep what is
         // inside: an object that fills a vanishing part of its box (two parts 3e6 m apart,
         // found by fuzzing) would cost the box's volume in lattice sites.
+        const double vol_in = grid_volume(in);
         const geometry::Vec3 box = d.bounds().size();
-        const double box_ratio = box.x * box.y * box.z / grid_volume(in);
+        const double box_ratio = box.x * box.y * box.z / vol_in;
         const bool lattice_fits = box_ratio <= 1000;
         if (!lattice_fits)
             log::info("improve: candidates 'lattice' and 'resampled' skipped: the input fills "
                       "{:.3g} of its bounding box ({:.6g} x {:.6g} x {:.6g} m), more than 1000 "
                       "times its volume in lattice sites",
                       1 / box_ratio, box.x, box.y, box.z);
+        // (c) The input's boundary nodes and a BCC lattice inside with as many nodes as the
+        // input has interior nodes (the mesher's own interior), relaxed near the boundary.
         if (opt.lattice && n_interior > 0 && lattice_fits) {
-            const double vol = grid_volume(in);
-            double a = std::cbrt(2.0 * vol / static_cast<double>(n_interior));
+            double a = std::cbrt(2.0 * vol_in / static_cast<double>(n_interior));
             std::vector<Vec3> lattice;
             const geometry::Aabb bb = d.bounds();
             for (int pass = 0; pass < 3; ++pass) {
@@ -1281,17 +1283,9 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         // tolerance in place (boundary collapses cut chords): when no re-triangulated candidate
         // meets the tolerance, those changing the volume by no more than the in-place one are
         // eligible too.
-        const double vol_in = grid_volume(in);
         if (opt.lift)
-            for (Candidate& c : cands) {
-                lift_and_report(in, bf, c.grid, vol_in, c.name);
-                const std::vector<double> q = tet_qualities(c.grid); // logged below as lifted
-                if (!q.empty()) {
-                    c.opt.q_min_after = *std::min_element(q.begin(), q.end());
-                    c.opt.q_mean_after =
-                        std::accumulate(q.begin(), q.end(), 0.0) / static_cast<double>(q.size());
-                }
-            }
+            for (Candidate& c : cands)
+                lift_and_report(in, bf, c.grid, vol_in, c.name, c.opt);
         std::vector<double> volume_change(cands.size(), 0.0), node_change(cands.size(), 0.0);
         std::vector<std::size_t> off_surface(cands.size(), 0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -1357,7 +1351,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         st.optimise = optimise(g, boundary_constraints(g), opt.optimise);
         st.t_optimise = seconds_since(t0);
         if (opt.lift)
-            lift_and_report(in, bf, g, grid_volume(in), "input");
+            lift_and_report(in, bf, g, grid_volume(in), "input", st.optimise);
     }
     res.grid = std::move(g);
     st.t_total = seconds_since(t_start);
