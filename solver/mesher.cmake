@@ -160,6 +160,8 @@ string(REPLACE "3 0 1 0" "3 0 one 0" _bad "${_inv}")
 file(WRITE ${_gd}/malformed.msh "${_bad}")
 string(REPLACE "2 1 0 0" "2 1e20 0 0" _needle "${_inv}")
 file(WRITE ${_gd}/needle.msh "${_needle}")
+string(REPLACE "4 0 0 1" "4 1 1 0" _flat "${_inv}")
+file(WRITE ${_gd}/flat.msh "${_flat}")
 # Two well-shaped pairs of tets 3e6 m apart: the reader takes them, improve must not fill the
 # 3e6 m box with lattice sites (found by fuzzing: it hung).
 file(WRITE ${_gd}/far_apart.msh "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n10\n"
@@ -180,13 +182,17 @@ add_test(NAME reactor3d_mesh_improve_malformed
 add_test(NAME reactor3d_mesh_improve_needle
          COMMAND ${_xf} "needle.msh: tet 1 is degenerate: volume 1.66667e\\+19 m\\^3 is [0-9.]+e-40 of a regular tetrahedron of its size"
                  $<TARGET_FILE:reactor3d> mesh improve ${_gd}/needle.msh -o ${_gd}/never.msh)
+add_test(NAME reactor3d_mesh_quality_flat
+         COMMAND ${_xf} "flat.msh: tet 1 is degenerate: volume 0 m\\^3 is 0 of a regular tetrahedron"
+                 $<TARGET_FILE:reactor3d> mesh quality ${_gd}/flat.msh)
 add_test(NAME reactor3d_mesh_improve_far_apart
          COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_gd}/far_apart.msh -o ${_gd}/far_apart_improved.msh)
 set_tests_properties(reactor3d_mesh_improve_far_apart PROPERTIES LABELS unit TIMEOUT 120
     PASS_REGULAR_EXPRESSION "candidates 'lattice' and 'resampled' skipped: the input fills [0-9.e+-]+ of its bounding box \\(3e\\+06 x 1 x 2 m\\)")
 set_tests_properties(reactor3d_mesh_self_intersecting_stl reactor3d_mesh_quality_missing_node
                      reactor3d_mesh_quality_truncated reactor3d_mesh_improve_malformed
-                     reactor3d_mesh_improve_needle PROPERTIES LABELS unit)
+                     reactor3d_mesh_improve_needle reactor3d_mesh_quality_flat
+                     PROPERTIES LABELS unit)
 set_tests_properties(reactor3d_mesh_missing_file reactor3d_mesh_quality_duplicate
                      reactor3d_mesh_quality_inverted_repaired PROPERTIES LABELS unit)
 r3d_add_gtest(NAME test_mesher_full

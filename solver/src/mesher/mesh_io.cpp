@@ -236,10 +236,9 @@ CheckResult check_and_repair(TetGrid& g, const std::string& name) {
                             name, t + 1, k[0] + 1, k[1] + 1, k[2] + 1, k[3] + 1));
         const double v =
             signed_volume(g.corner(t, 0), g.corner(t, 1), g.corner(t, 2), g.corner(t, 3));
-        if (v == 0.0)
-            throw std::runtime_error(fmt::format("{}: tet {} has zero volume", name, t + 1));
-        // A needle or sliver whose volume is a vanishing part of its size's regular tet (say one
-        // node 1e20 m away: `mesh improve` would then sample 1e15 points along its edges).
+        // Zero volume, or a needle or sliver whose volume is a vanishing part of its size's
+        // regular tet (say one node 1e20 m away: `mesh improve` would then sample 1e15 points
+        // along its edges).
         double l2 = 0;
         for (int i = 0; i < 4; ++i)
             for (int j = i + 1; j < 4; ++j) {
