@@ -147,7 +147,16 @@ mesh::TetMesh body_mesh(const Node& b, const std::string& base_dir, std::int32_t
         }
         spec.tets_per_hex = static_cast<int>(bx.integer_or("tets_per_hex", 6, Range::closed(5, 6)));
         spec.region = region;
-        return mesh::make_box(spec);
+        auto m = mesh::make_box(spec);
+        try { // a box far thinner along one axis than along another (size 1e-300 m)
+            mesh::check_elements(m, "the generated box");
+        } catch (const mesh::MeshError& e) {
+            bx["size"].fail(fmt::format("cells of {:.6g} x {:.6g} x {:.6g} m make degenerate "
+                                        "tetrahedra ({})",
+                                        spec.size[0] / spec.cells[0], spec.size[1] / spec.cells[1],
+                                        spec.size[2] / spec.cells[2], e.what()));
+        }
+        return m;
     }
     const Node mn = b["mesh"];
     std::filesystem::path p = mn.as_string();

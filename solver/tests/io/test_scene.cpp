@@ -99,6 +99,23 @@ TEST(Scene, ZeroLengthWallNormalIsRejected) {
     EXPECT_NE(msg.find("walls[0].normal: must have non-zero length"), std::string::npos) << msg;
 }
 
+TEST(Scene, ABoxOfDegenerateCellsIsNamedWithItsSizeField) {
+    // A size of 1e-300 m against 0.01 m (found by fuzzing): positive, so the range check passes,
+    // but its tetrahedra are 1e-298 of regular ones. The error names the box's size, not only
+    // an element of the generated mesh.
+    const auto msg =
+        error_of(replace(kScene, "size: [0.01, 0.01, 0.03]", "size: [1e-300, 0.01, 0.03]"));
+    EXPECT_NE(
+        msg.find(
+            "s.yaml:19:17: bodies[0].box.size: cells of 5e-301 x 0.005 x 0.005 m make degenerate "
+            "tetrahedra (the generated box: element 0"),
+        std::string::npos)
+        << msg;
+    // A thin but sound box (1e-6 of the others) still parses.
+    EXPECT_EQ(error_of(replace(kScene, "size: [0.01, 0.01, 0.03]", "size: [1e-8, 0.01, 0.03]")),
+              "(no error)");
+}
+
 TEST(Scene, NegativeEndTimeIsRejected) {
     const auto msg = error_of(replace(kScene, "end_time: 2.0e-5", "end_time: -1"));
     EXPECT_NE(msg.find("s.yaml:1:11: end_time: must be > 0, got -1"), std::string::npos) << msg;
