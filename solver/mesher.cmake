@@ -188,7 +188,21 @@ add_test(NAME reactor3d_mesh_quality_flat
 add_test(NAME reactor3d_mesh_improve_far_apart
          COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_gd}/far_apart.msh -o ${_gd}/far_apart_improved.msh)
 set_tests_properties(reactor3d_mesh_improve_far_apart PROPERTIES LABELS unit TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "candidates 'lattice' and 'resampled' skipped: the input fills [0-9.e+-]+ of its bounding box \\(3e\\+06 x 1 x 2 m\\)")
+    PASS_REGULAR_EXPRESSION "the input fills [0-9.e+-]+ of its bounding box \\(3e\\+06 x 1 x 2 m\\): the lattices of candidates 'lattice' and 'resampled' only near its tetrahedra.*candidate 'resampled': ")
+# A rod of r = 0.05 m lying along the diagonal of a 6 m cube fills 3e-4 of its bounding box: the
+# lattices of candidates (c) and (d) are built near its tets only (the whole box's lattice would
+# cost ~1e6 cells; until 2026-12-16 both candidates were skipped for such an input).
+file(WRITE ${_gd}/diagonal_rod.yaml "mesh: {target_tets: 3000, seed: 1}\nbodies:\n"
+     "  - {name: rod, region: 1, shape: {cylinder: {a: [0, 0, 0], b: [6, 6, 6], radius: 0.05}}}\n")
+add_test(NAME reactor3d_mesh_diagonal_rod
+         COMMAND $<TARGET_FILE:reactor3d> mesh ${_gd}/diagonal_rod.yaml -o ${_gd}/diagonal_rod.msh)
+set_tests_properties(reactor3d_mesh_diagonal_rod PROPERTIES LABELS unit FIXTURES_SETUP diagonal_rod)
+add_test(NAME reactor3d_mesh_improve_diagonal_rod
+         COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_gd}/diagonal_rod.msh
+                 -o ${_gd}/diagonal_rod_improved.msh)
+set_tests_properties(reactor3d_mesh_improve_diagonal_rod PROPERTIES LABELS unit TIMEOUT 120
+    FIXTURES_REQUIRED diagonal_rod
+    PASS_REGULAR_EXPRESSION "only near its tetrahedra.*candidate 'lattice': [0-9]+ nodes.*candidate 'resampled': [0-9]+ nodes")
 set_tests_properties(reactor3d_mesh_self_intersecting_stl reactor3d_mesh_quality_missing_node
                      reactor3d_mesh_quality_truncated reactor3d_mesh_improve_malformed
                      reactor3d_mesh_improve_needle reactor3d_mesh_quality_flat

@@ -718,6 +718,23 @@ namespace {
 using detail::HashGrid;
 using detail::SplitMix;
 
+/// The BCC points of improve's candidates (c) and (d) that `keep` accepts, flattened slab by
+/// slab: over the whole bounding box of `d`, or, when `parts` is given (the input's tetrahedra's
+/// bounding boxes, for an input that fills a vanishing part of its box), only near them.
+/// nullopt when the parts would need more than 256 lattice cells per input node.
+template <class Keep>
+std::optional<std::vector<Vec3>>
+improve_lattice(const Domain& d, const std::vector<geometry::Aabb>* parts, std::size_t input_nodes,
+                double a, const Keep& keep) {
+    if (parts)
+        return detail::bcc_near(d.bounds(), a, *parts, 256.0 * static_cast<double>(input_nodes),
+                                keep);
+    std::vector<Vec3> out;
+    for (const auto& sl : detail::bcc_slabs(d.bounds(), a, keep))
+        out.insert(out.end(), sl.begin(), sl.end());
+    return out;
+}
+
 /// The input's boundary re-sampled as our mesher samples a CSG object's (improve's candidate
 /// (d)): feature polylines (boundary edges whose two faces meet at more than 25 degrees) chained
 /// between corners (vertices on 1 or 3+ feature edges) get nodes at equal arc length, the rest of
@@ -725,8 +742,10 @@ using detail::SplitMix;
 /// lattice; the lattice edge is chosen so that the node count matches `target_nodes`.
 /// Feature nodes are frozen corners (the optimiser's boundary_constraints later lets rim nodes
 /// slide along their polyline), surface nodes entity 0 (the one body), interior nodes free.
+/// `parts` as for improve_lattice; an empty set when the lattice would cost too much.
 NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf, const Domain& d,
-                          std::size_t target_nodes, const PlacementOptions& po, double& a_out) {
+                          std::size_t target_nodes, const PlacementOptions& po,
+                          const std::vector<geometry::Aabb>* parts, double& a_out) {
     const auto fnb = feature_edge_neighbours(in, bf);
     // Chains of feature edges: from every corner along each of its unvisited edges to the next
     // corner, then the closed loops left.
@@ -842,13 +861,14 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
             taken.add(p);
         }
         const std::size_t n_boundary = nodes.size();
-        const auto slabs = detail::bcc_slabs(d.bounds(), a, [&](const Vec3& x) {
+        const auto lattice = improve_lattice(d, parts, in.num_nodes(), a, [&](const Vec3& x) {
             int b = 0;
             return d.sdf(x) < 0 && d.boundary_distance(x, b) > po.surface_gap * a;
         });
-        for (const auto& sl : slabs)
-            for (const Vec3& p : sl)
-                nodes.add(p, NodeKind::interior, -1);
+        if (!lattice)
+            break; // the best pass so far (or none)
+        for (const Vec3& p : *lattice)
+            nodes.add(p, NodeKind::interior, -1);
         const double ratio = static_cast<double>(nodes.size()) / static_cast<double>(target_nodes);
         log::debug("improve: resampled at a = {:.5g}: {} chains, {} boundary, {} interior nodes "
                    "({:.3f} of the input's)",
@@ -860,7 +880,7 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
         }
         if (std::abs(best_ratio - 1.0) < 0.01)
             break;
-        a *= std::cbrt(ratio);
+        a *= ratio > 0 ? std::cbrt(ratio) : 0.5;
     }
     return best;
 }
@@ -1219,62 +1239,84 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             cands.push_back(build(std::move(nodes), r0, "redistributed"));
         }
         // Candidates (c) and (d) fill the input's bounding box with a lattice and keep what is
-        // inside: an object that fills a vanishing part of its box (two parts 3e6 m apart,
-        // found by fuzzing) would cost the box's volume in lattice sites.
+        // inside. For an input that fills under 1/1000 of its box (two parts 3e6 m apart, or a
+        // long rod lying diagonally, found by fuzzing) the box's lattice would cost its volume,
+        // so only the lattice cells near the input's tetrahedra are visited (bcc_near; the
+        // same points for an input that fills its box).
         const double vol_in = grid_volume(in);
         const geometry::Vec3 box = d.bounds().size();
         const double box_ratio = box.x * box.y * box.z / vol_in;
-        const bool lattice_fits = box_ratio <= 1000;
-        if (!lattice_fits)
-            log::info("improve: candidates 'lattice' and 'resampled' skipped: the input fills "
-                      "{:.3g} of its bounding box ({:.6g} x {:.6g} x {:.6g} m), more than 1000 "
-                      "times its volume in lattice sites",
+        std::vector<geometry::Aabb> parts;
+        if (box_ratio > 1000) {
+            parts.resize(in.num_tets());
+            for (std::size_t t = 0; t < in.num_tets(); ++t)
+                for (int k = 0; k < 4; ++k)
+                    parts[t].add(in.node(static_cast<std::size_t>(in.tets[4 * t + k])));
+            log::info("improve: the input fills {:.3g} of its bounding box ({:.6g} x {:.6g} x "
+                      "{:.6g} m): the lattices of candidates 'lattice' and 'resampled' only near "
+                      "its tetrahedra",
                       1 / box_ratio, box.x, box.y, box.z);
+        }
+        const std::vector<geometry::Aabb>* near = parts.empty() ? nullptr : &parts;
+        const auto skipped = [](const char* name) {
+            log::info("improve: candidate '{}' skipped: its lattice would need more than 256 "
+                      "cells per input node",
+                      name);
+        };
         // (c) The input's boundary nodes and a BCC lattice inside with as many nodes as the
         // input has interior nodes (the mesher's own interior), relaxed near the boundary.
-        if (opt.lattice && n_interior > 0 && lattice_fits) {
+        if (opt.lattice && n_interior > 0) {
             double a = std::cbrt(2.0 * vol_in / static_cast<double>(n_interior));
-            std::vector<Vec3> lattice;
-            const geometry::Aabb bb = d.bounds();
+            std::optional<std::vector<Vec3>> lattice;
             for (int pass = 0; pass < 3; ++pass) {
-                lattice.clear();
-                for (const auto& sl : detail::bcc_slabs(bb, a, [&](const Vec3& x) {
-                         int b = 0;
-                         return d.sdf(x) < 0 && d.boundary_distance(x, b) > 0.6 * a;
-                     }))
-                    lattice.insert(lattice.end(), sl.begin(), sl.end());
+                lattice = improve_lattice(d, near, in.num_nodes(), a, [&](const Vec3& x) {
+                    int b = 0;
+                    return d.sdf(x) < 0 && d.boundary_distance(x, b) > 0.6 * a;
+                });
+                if (!lattice)
+                    break;
                 // Match the input's interior node count (within the 10 % the issue allows).
                 const double ratio =
-                    static_cast<double>(lattice.size()) / static_cast<double>(n_interior);
+                    static_cast<double>(lattice->size()) / static_cast<double>(n_interior);
                 if (std::abs(ratio - 1.0) < 0.02)
                     break;
-                a *= std::cbrt(ratio);
+                // No site at all (a rod two tets across: none 0.6 a from its surface): a finer
+                // lattice, not a = 0.
+                a *= ratio > 0 ? std::cbrt(ratio) : 0.5;
             }
-            NodeSet nodes;
-            std::vector<double> r0l;
-            for (std::size_t i = 0; i < in.num_nodes(); ++i)
-                if (on_boundary[i]) {
-                    nodes.add(in.node(i), NodeKind::surface, 0, true);
-                    r0l.push_back(r0[i]);
+            if (lattice) {
+                NodeSet nodes;
+                std::vector<double> r0l;
+                for (std::size_t i = 0; i < in.num_nodes(); ++i)
+                    if (on_boundary[i]) {
+                        nodes.add(in.node(i), NodeKind::surface, 0, true);
+                        r0l.push_back(r0[i]);
+                    }
+                for (const Vec3& x : *lattice) {
+                    nodes.add(x, NodeKind::interior, -1);
+                    r0l.push_back(opt.relax.r0_ratio * a);
                 }
-            for (const Vec3& x : lattice) {
-                nodes.add(x, NodeKind::interior, -1);
-                r0l.push_back(opt.relax.r0_ratio * a);
+                cands.push_back(build(std::move(nodes), r0l, "lattice"));
+            } else {
+                skipped("lattice");
             }
-            cands.push_back(build(std::move(nodes), r0l, "lattice"));
         }
         // (d) The input's boundary re-sampled as the mesher samples a CSG object (feature
         // polylines, Poisson-disk surface, BCC interior) at the input's node count: the
         // mesher's own pipeline with the input's surface as its geometry.
-        if (opt.resample && lattice_fits) {
+        if (opt.resample) {
             const auto t0 = std::chrono::steady_clock::now();
             double a = 0;
             PlacementOptions po;
-            NodeSet nodes = resample_boundary(in, bf, d, in.num_nodes(), po, a);
+            NodeSet nodes = resample_boundary(in, bf, d, in.num_nodes(), po, near, a);
             const double t_sample = seconds_since(t0);
-            std::vector<double> r0d(nodes.size(), opt.relax.r0_ratio * a);
-            cands.push_back(build(std::move(nodes), r0d, "resampled", a));
-            cands.back().seconds += t_sample;
+            if (nodes.size() > 0) {
+                std::vector<double> r0d(nodes.size(), opt.relax.r0_ratio * a);
+                cands.push_back(build(std::move(nodes), r0d, "resampled", a));
+                cands.back().seconds += t_sample;
+            } else {
+                skipped("resampled");
+            }
         }
         // A re-triangulated candidate is eligible only if every boundary face lies on the
         // input's surface (check_mesh), its volume is within opt.volume_tolerance of the

@@ -5,7 +5,9 @@
 #include "r3d/geometry/shape.hpp"
 #include "r3d/geometry/vec3.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <compare>
 #include <cstdint>
 #include <optional>
 #include <unordered_map>
@@ -92,6 +94,69 @@ std::vector<std::vector<Vec3>> bcc_slabs(const geometry::Aabb& bb, double a, con
             return x;
         return std::nullopt;
     });
+}
+
+/// The same BCC lattice as bcc_slabs(bb, a, keep), flattened in its order (slab by slab), but
+/// only over the lattice cells that meet one of `parts` (boxes covering the object, e.g. its
+/// tetrahedra's bounding boxes): for an object that fills a vanishing part of bb, whose full
+/// lattice would cost bb's volume. Every lattice point inside a part is among those visited, so
+/// when `keep` accepts only points inside the parts the result equals bcc_slabs'. nullopt when
+/// the parts would cover more than `max_cells` cells (counted with repeats).
+template <class Keep>
+std::optional<std::vector<Vec3>> bcc_near(const geometry::Aabb& bb, double a,
+                                          const std::vector<geometry::Aabb>& parts,
+                                          double max_cells, const Keep& keep) {
+    const Vec3 o = bb.lo + Vec3{0.5 * a, 0.5 * a, 0.5 * a};
+    const Vec3 sz = bb.size();
+    const double n[3] = {std::floor(sz.x / a) + 1, std::floor(sz.y / a) + 1,
+                         std::floor(sz.z / a) + 1};
+    // Cell range of a part along one axis: the corner points o + a i and the centres
+    // o + a (i + 1/2) in [lo, hi] have i in [floor((lo - o) / a - 1/2), floor((hi - o) / a)]
+    // (widened by 1e-9 of a cell against rounding).
+    const auto range = [&](double lo, double hi, double oc, int ax) {
+        const double i0 = std::max(0.0, std::floor((lo - oc) / a - 0.5 - 1e-9));
+        const double i1 = std::min(n[ax] - 1, std::floor((hi - oc) / a + 1e-9));
+        return std::pair<double, double>{i0, i1};
+    };
+    double total = 0;
+    for (const auto& p : parts) {
+        const auto [x0, x1] = range(p.lo.x, p.hi.x, o.x, 0);
+        const auto [y0, y1] = range(p.lo.y, p.hi.y, o.y, 1);
+        const auto [z0, z1] = range(p.lo.z, p.hi.z, o.z, 2);
+        if (x1 >= x0 && y1 >= y0 && z1 >= z0)
+            total += (x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1);
+        if (total > max_cells)
+            return std::nullopt;
+    }
+    struct Cell {
+        std::int64_t k, j, i;
+        auto operator<=>(const Cell&) const = default;
+    };
+    std::vector<Cell> cells;
+    cells.reserve(static_cast<std::size_t>(total));
+    for (const auto& p : parts) {
+        const auto [x0, x1] = range(p.lo.x, p.hi.x, o.x, 0);
+        const auto [y0, y1] = range(p.lo.y, p.hi.y, o.y, 1);
+        const auto [z0, z1] = range(p.lo.z, p.hi.z, o.z, 2);
+        for (auto k = static_cast<std::int64_t>(z0); k <= static_cast<std::int64_t>(z1); ++k)
+            for (auto j = static_cast<std::int64_t>(y0); j <= static_cast<std::int64_t>(y1); ++j)
+                for (auto i = static_cast<std::int64_t>(x0); i <= static_cast<std::int64_t>(x1);
+                     ++i)
+                    cells.push_back({k, j, i});
+    }
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    std::vector<Vec3> out;
+    for (const Cell& c : cells)
+        for (int h = 0; h < 2; ++h) {
+            const double off = 0.5 * a * h;
+            const Vec3 x =
+                o + Vec3{static_cast<double>(c.i) * a + off, static_cast<double>(c.j) * a + off,
+                         static_cast<double>(c.k) * a + off};
+            if (keep(x))
+                out.push_back(x);
+        }
+    return out;
 }
 
 } // namespace r3d::mesher::detail

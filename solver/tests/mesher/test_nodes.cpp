@@ -1,5 +1,6 @@
 // Node placement and the dynamic method: the pair force's shape, constrained nodes staying on
 // their entities, the BCC lattice as an equilibrium, determinism for a seed and thread count.
+#include "../../src/mesher/sampling.hpp"
 #include "r3d/mesher/nodes.hpp"
 #include "r3d/testing/approx.hpp"
 
@@ -218,4 +219,33 @@ TEST(Nodes, CylinderShellGoesOutwardRoundAHoleAndLaysAStackOnce) {
     const NodeSet st = place_nodes(s, po);
     EXPECT_EQ(std::count(st.frozen.begin(), st.frozen.end(), 1), 75 * 29);
     EXPECT_EQ(std::count(st.kind.begin(), st.kind.end(), NodeKind::curve), 3 * 24);
+}
+
+TEST(Nodes, LatticeNearPartsIsTheBoxLatticeRestrictedToThem) {
+    // improve's lattice for an input filling a vanishing part of its bounding box
+    // (detail::bcc_near) against the whole box's (detail::bcc_slabs): two unit spheres 40 m
+    // apart, covered by boxes of 0.3 m; keep = inside a sphere. Every point inside lies in a
+    // covering box, so the two must agree point for point (to rounding: the
+    // compiler may fuse i a + off differently) and in order.
+    const Aabb bb{{-1, -1, -1}, {41, 1, 1}};
+    const Vec3 c1{0, 0, 0}, c2{40, 0, 0};
+    const auto inside = [&](const Vec3& x) { return norm(x - c1) < 1 || norm(x - c2) < 1; };
+    const double a = 0.11;
+    std::vector<Vec3> whole;
+    for (const auto& sl : detail::bcc_slabs(bb, a, inside))
+        whole.insert(whole.end(), sl.begin(), sl.end());
+    std::vector<Aabb> parts;
+    for (const Vec3& c : {c1, c2})
+        for (double x = -1; x < 1; x += 0.3)
+            for (double y = -1; y < 1; y += 0.3)
+                for (double z = -1; z < 1; z += 0.3)
+                    parts.push_back({c + Vec3{x, y, z}, c + Vec3{x + 0.3, y + 0.3, z + 0.3}});
+    const auto near = detail::bcc_near(bb, a, parts, 1e7, inside);
+    ASSERT_TRUE(near.has_value());
+    ASSERT_GT(whole.size(), 2000u); // 2 x 2 (4/3 pi) / a^3 = 12.6k
+    ASSERT_EQ(near->size(), whole.size());
+    for (std::size_t i = 0; i < whole.size(); ++i)
+        ASSERT_LT(norm((*near)[i] - whole[i]), 1e-12) << i; // the same point, to rounding
+    // The parts count ~ (0.3 / a + 1)^3 = 52 cells each (with repeats): over a budget, nothing.
+    EXPECT_FALSE(detail::bcc_near(bb, a, parts, 1000, inside).has_value());
 }
