@@ -1268,13 +1268,17 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
         if (opt.lattice && n_interior > 0) {
             double a = std::cbrt(2.0 * vol_in / static_cast<double>(n_interior));
             std::optional<std::vector<Vec3>> lattice;
+            double a_prev = a;
             for (int pass = 0; pass < 3; ++pass) {
-                lattice = improve_lattice(d, near, in.num_nodes(), a, [&](const Vec3& x) {
+                auto pts = improve_lattice(d, near, in.num_nodes(), a, [&](const Vec3& x) {
                     int b = 0;
                     return d.sdf(x) < 0 && d.boundary_distance(x, b) > 0.6 * a;
                 });
-                if (!lattice)
+                if (!pts) { // over the budget: the previous pass's lattice, if any
+                    a = a_prev;
                     break;
+                }
+                lattice = std::move(pts);
                 // Match the input's interior node count (within the 10 % the issue allows).
                 const double ratio =
                     static_cast<double>(lattice->size()) / static_cast<double>(n_interior);
@@ -1282,6 +1286,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
                     break;
                 // No site at all (a rod two tets across: none 0.6 a from its surface): a finer
                 // lattice, not a = 0.
+                a_prev = a;
                 a *= ratio > 0 ? std::cbrt(ratio) : 0.5;
             }
             if (lattice) {
