@@ -212,33 +212,63 @@ FaceKey sorted_face(const std::int32_t* t, int f) {
     return k;
 }
 
+/// The undirected edge (u, v) of two node indices as one key.
+std::uint64_t edge_key(std::int32_t u, std::int32_t v) {
+    const auto a = static_cast<std::uint32_t>(std::min(u, v)),
+               b = static_cast<std::uint32_t>(std::max(u, v));
+    return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
 /// Peels boundary tets that are flat slivers spanned by surface nodes (their removal leaves the
 /// boundary on the surface: the exposed faces join surface nodes too), repeatedly. Only tets
-/// whose four nodes are constrained can be peeled, so only their faces are counted.
+/// whose four nodes are constrained can be peeled. Such a tet is also peeled, whatever its
+/// quality, when it alone forms a fan round a boundary edge that more than two boundary faces
+/// share (on a part two or three tets across, two fans of cells can meet along a chord with the
+/// cell between them removed as outside: a non-manifold boundary, which the optimiser's moves
+/// can turn into overlapping tets). Only faces of constrained nodes are counted: no other face
+/// can be a boundary face.
 std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std::int32_t>& tets,
                          double peel_below, double h) {
     const std::size_t nt = tets.size() / 4;
+    const auto constrained = [&](std::int32_t v) {
+        return nodes.kind[static_cast<std::size_t>(v)] != NodeKind::interior;
+    };
     std::vector<std::size_t> cand;
-    for (std::size_t t = 0; t < nt; ++t) {
-        bool all_surface = true;
-        for (int k = 0; k < 4; ++k)
-            all_surface =
-                all_surface &&
-                nodes.kind[static_cast<std::size_t>(tets[4 * t + static_cast<std::size_t>(k)])] !=
-                    NodeKind::interior;
-        if (all_surface)
-            cand.push_back(t);
-    }
     std::unordered_map<FaceKey, int, FaceKeyHash> count;
-    for (std::size_t t : cand)
-        for (int f = 0; f < 4; ++f)
-            count[sorted_face(&tets[4 * t], f)] = 0;
-    for (std::size_t t = 0; t < nt; ++t)
-        for (int f = 0; f < 4; ++f) {
-            const auto it = count.find(sorted_face(&tets[4 * t], f));
-            if (it != count.end())
-                ++it->second;
-        }
+    for (std::size_t t = 0; t < nt; ++t) {
+        int n_constrained = 0;
+        for (int k = 0; k < 4; ++k)
+            n_constrained += constrained(tets[4 * t + static_cast<std::size_t>(k)]);
+        if (n_constrained == 4)
+            cand.push_back(t);
+        if (n_constrained >= 3)
+            for (int f = 0; f < 4; ++f) {
+                const FaceKey k = sorted_face(&tets[4 * t], f);
+                if (constrained(k[0]) && constrained(k[1]) && constrained(k[2]))
+                    ++count[k];
+            }
+    }
+    // Boundary faces per edge, kept up to date as tets are peeled.
+    std::unordered_map<std::uint64_t, int> edge_open;
+    const auto add_open = [&](const FaceKey& k, int delta) {
+        for (int q = 0; q < 3; ++q)
+            edge_open[edge_key(k[static_cast<std::size_t>(q)],
+                               k[static_cast<std::size_t>((q + 1) % 3)])] += delta;
+    };
+    for (const auto& [k, n] : count)
+        if (n == 1)
+            add_open(k, 1);
+    // Tet tt alone forms a fan round one of its edges shared by > 2 boundary faces: both its
+    // faces through that edge (those opposite the edge's other two corners) are open.
+    constexpr int kEdge[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
+                                 {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+    const auto lone_fan = [&](const std::int32_t* tt) {
+        for (const auto& e : kEdge)
+            if (count[sorted_face(tt, e[2])] == 1 && count[sorted_face(tt, e[3])] == 1 &&
+                edge_open[edge_key(tt[e[0]], tt[e[1]])] > 2)
+                return true;
+        return false;
+    };
     std::vector<std::uint8_t> keep(nt, 1);
     std::size_t peeled_total = 0;
     for (int round = 0; round < 10; ++round) {
@@ -256,7 +286,7 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
                        b = nodes.x[static_cast<std::size_t>(tt[1])],
                        c = nodes.x[static_cast<std::size_t>(tt[2])],
                        e = nodes.x[static_cast<std::size_t>(tt[3])];
-            if (radius_ratio(a, b, c, e) >= peel_below)
+            if (radius_ratio(a, b, c, e) >= peel_below && !lone_fan(tt))
                 continue;
             // The faces it would expose must lie on the surface.
             bool exposed_ok = true;
@@ -277,8 +307,11 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
             if (exposed_ok) {
                 keep[t] = 0;
                 ++peeled;
-                for (int f = 0; f < 4; ++f)
-                    --count[sorted_face(tt, f)];
+                for (int f = 0; f < 4; ++f) {
+                    const FaceKey k = sorted_face(tt, f);
+                    const int n = --count[k];
+                    add_open(k, n == 1 ? 1 : n == 0 ? -1 : 0); // exposed, or gone
+                }
             }
         }
         peeled_total += peeled;
@@ -409,6 +442,28 @@ void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& 
                        nodes_on ? "all nodes on the boundary" : "an interior node");
         st.boundary_faces_off_surface += !on;
     }
+    // A closed, manifold boundary has every boundary edge on exactly two boundary faces; more
+    // means two fans of tets meet along the edge (a notch between them, or, once nodes have
+    // moved, an overlap).
+    std::unordered_map<std::uint64_t, int> edge_faces;
+    edge_faces.reserve(3 * st.boundary_faces);
+    for (const auto& [k, n] : count)
+        if (n == 1)
+            for (int q = 0; q < 3; ++q)
+                ++edge_faces[edge_key(k[static_cast<std::size_t>(q)],
+                                      k[static_cast<std::size_t>((q + 1) % 3)])];
+    st.boundary_edges_nonmanifold = 0;
+    for (const auto& [e, n] : edge_faces)
+        if (n > 2) {
+            if (st.boundary_edges_nonmanifold < 10) {
+                const Vec3 a = g.node(static_cast<std::size_t>(e >> 32)),
+                           b = g.node(static_cast<std::size_t>(e & 0xFFFFFFFFu));
+                log::debug("boundary edge of {} boundary faces: ({:.4f}, {:.4f}, {:.4f})-({:.4f}, "
+                           "{:.4f}, {:.4f})",
+                           n, a.x, a.y, a.z, b.x, b.y, b.z);
+            }
+            ++st.boundary_edges_nonmanifold;
+        }
     st.interface_crossings = 0;
     if (d.bodies().size() > 1) {
         for (std::size_t t = 0; t < nt; ++t) {
@@ -701,6 +756,11 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         st.t_optimise = seconds_since(t0);
     }
     check_mesh(d, g, res.kind, 0.1 * h, st);
+    if (st.boundary_edges_nonmanifold > 0)
+        log::warn("mesh: {} boundary edges are shared by more than two boundary faces (two fans "
+                  "of tets meeting along an edge; -v lists the first ten): the part is likely "
+                  "too thin for the size",
+                  st.boundary_edges_nonmanifold);
     st.t_total = seconds_since(t_start);
     log::info("mesh: {} nodes, {} tets; {} boundary faces ({} off the surface), {} interface "
               "crossings; {:.2f} s",
@@ -1324,17 +1384,17 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             }
         }
         // A re-triangulated candidate is eligible only if every boundary face lies on the
-        // input's surface (check_mesh), its volume is within opt.volume_tolerance of the
-        // input's and its node count within opt.node_tolerance; the input optimised in place
-        // (its own boundary faces) always is. A coarse curved input can lose more than the
-        // tolerance in place (boundary collapses cut chords): when no re-triangulated candidate
-        // meets the tolerance, those changing the volume by no more than the in-place one are
-        // eligible too.
+        // input's surface and every boundary edge on two of them (check_mesh), its volume is within
+        // opt.volume_tolerance of the input's and its node count within opt.node_tolerance; the
+        // input optimised in place (its own boundary faces) always is. A coarse curved input can
+        // lose more than the tolerance in place (boundary collapses cut chords): when no
+        // re-triangulated candidate meets the tolerance, those changing the volume by no more than
+        // the in-place one are eligible too.
         if (opt.lift)
             for (Candidate& c : cands)
                 lift_and_report(in, bf, c.grid, vol_in, c.name, c.opt);
         std::vector<double> volume_change(cands.size(), 0.0), node_change(cands.size(), 0.0);
-        std::vector<std::size_t> off_surface(cands.size(), 0);
+        std::vector<std::size_t> off_surface(cands.size(), 0), nonmanifold(cands.size(), 0);
         for (std::size_t k = 0; k < cands.size(); ++k) {
             const Candidate& c = cands[k];
             volume_change[k] = grid_volume(c.grid) / vol_in - 1.0;
@@ -1344,13 +1404,14 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             if (!c.kind.empty())
                 check_mesh(d, c.grid, c.kind, 0.1 * mean_edge, cs);
             off_surface[k] = cs.boundary_faces_off_surface;
+            nonmanifold[k] = cs.boundary_edges_nonmanifold;
         }
         const auto eligible_within = [&](double bound) {
             std::vector<std::uint8_t> e(cands.size(), 0);
             for (std::size_t k = 0; k < cands.size(); ++k)
                 e[k] = cands[k].grid.num_tets() > 0 &&
                        (k == 0 || (!cands[k].kind.empty() && off_surface[k] == 0 &&
-                                   std::abs(volume_change[k]) <= bound &&
+                                   nonmanifold[k] == 0 && std::abs(volume_change[k]) <= bound &&
                                    std::abs(node_change[k]) <= opt.node_tolerance));
             return e;
         };
@@ -1363,9 +1424,12 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             const Candidate& c = cands[k];
             log::info("improve: candidate '{}': {} nodes ({:+.1f} %), {} tets, Q min {:.4f}, "
                       "mean {:.4f}, volume {:+.2f} % of the input's, {} boundary faces off its "
-                      "surface; {:.1f} s{}",
+                      "surface{}; {:.1f} s{}",
                       c.name, c.grid.num_nodes(), 100 * node_change[k], c.grid.num_tets(),
                       c.opt.q_min_after, c.opt.q_mean_after, 100 * volume_change[k], off_surface[k],
+                      nonmanifold[k] > 0
+                          ? fmt::format(", {} non-manifold boundary edges", nonmanifold[k])
+                          : std::string(),
                       c.seconds, eligible[k] ? "" : " (not eligible)");
         }
         std::size_t best = 0;

@@ -37,6 +37,34 @@ TEST(Mesher, CylinderIsWatertightGoodAndHasItsVolume) {
     EXPECT_TRUE(Close(q.volume, std::numbers::pi * 0.25 * 2, {.rel = 0.03}));
 }
 
+TEST(Mesher, ARodTwoTetsAcrossHasAManifoldBoundary) {
+    // tests/mesher/data/thin_rod.yaml: r = 0.05 m, L = 6 m at h = 0.045 m. Before
+    // 2026-12-16 one lateral chord was shared by four boundary faces, two fans of tets with the
+    // cell between them removed as outside; the optimiser then moved the lone all-surface tet
+    // of one fan over the other (Q min 0.639, and mesh improve refused the mesh as its input).
+    // Measured now: 0 such edges, 8002 tets, Q 0.890 / 0.750.
+    const MeshScene sc = load_mesh_scene(source_path("solver/tests/mesher/data/thin_rod.yaml"));
+    const double h = sc.options.size;
+    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const MeshResult r = mesh_domain(d, sc.options);
+    EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+    const QualityReport q = quality_report(r.grid);
+    EXPECT_GT(q.q_min, 0.7);
+    // check_mesh counts such an edge: two tets sharing only the edge (0, 1) of a box's surface.
+    TetGrid bow;
+    for (const Vec3& x : {Vec3{0, 0, 0}, Vec3{0, 0, 1}, Vec3{1, 0, 0}, Vec3{0, 1, 0},
+                          Vec3{-1, 0, 0}, Vec3{0, -1, 0}})
+        bow.add_node(x);
+    bow.tets = {0, 1, 2, 3, 0, 1, 4, 5};
+    bow.region = {1, 1};
+    const Domain box({{"box", 1, make_box({-1, -1, 0}, {1, 1, 1})}}, {});
+    MeshStats st;
+    check_mesh(box, bow, std::vector<NodeKind>(6, NodeKind::surface), 0.1, st);
+    EXPECT_EQ(st.boundary_faces, 8u);
+    EXPECT_EQ(st.boundary_edges_nonmanifold, 1u);
+}
+
 TEST(Mesher, PolishRaisesTheMeanAndKeepsTheWorstTets) {
     // The final smoothing passes with the mean rule opened at 0.75 (generation default) against
     // none: both start from the same meshes (the runs with and without midpoint collapses), and
