@@ -756,11 +756,6 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         st.t_optimise = seconds_since(t0);
     }
     check_mesh(d, g, res.kind, 0.1 * h, st);
-    if (st.boundary_edges_nonmanifold > 0)
-        log::warn("mesh: {} boundary edges are shared by more than two boundary faces (two fans "
-                  "of tets meeting along an edge; -v lists the first ten): the part is likely "
-                  "too thin for the size",
-                  st.boundary_edges_nonmanifold);
     st.t_total = seconds_since(t_start);
     log::info("mesh: {} nodes, {} tets; {} boundary faces ({} off the surface), {} interface "
               "crossings; {:.2f} s",
