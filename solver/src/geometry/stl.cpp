@@ -66,7 +66,10 @@ std::int64_t edge_key(int a, int b) {
 
 class StlSolid final : public Shape {
 public:
-    StlSolid(TriangleSoup s, const std::string& name) : s_(std::move(s)) {
+    /// `refuse_intersections` false: a self-intersecting surface is built anyway (for
+    /// self_intersections(), which counts the pairs).
+    StlSolid(TriangleSoup s, const std::string& name, bool refuse_intersections = true)
+        : s_(std::move(s)) {
         const std::size_t nt = s_.triangles.size() / 3;
         if (nt < 4)
             throw std::runtime_error(name + ": an STL solid needs at least 4 triangles, got " +
@@ -147,7 +150,8 @@ public:
         nodes_.emplace_back();
         build(0, order, centroid, 0, nt);
         tri_order_ = std::move(order);
-        check_self_intersections(name);
+        if (refuse_intersections)
+            check_self_intersections(name);
     }
 
     double sdf(const Vec3& x) const override {
@@ -171,14 +175,24 @@ public:
         return std::abs(vol);
     }
 
+    /// self_intersections(): the pair count and where the first pair meets.
+    long intersections(Vec3& first) const {
+        std::size_t fa = 0, fb = 0;
+        const long pairs = count_self_intersections("surface", fa, fb);
+        if (pairs > 0)
+            first = *intersect_pair(fa, fb);
+        return pairs;
+    }
+
 private:
-    /// Refuses a surface whose triangles intersect each other anywhere but in the vertices and
-    /// edges they share (exact test, intersect.hpp): pairs of BVH nodes with touching boxes are
-    /// descended together, each triangle pair is met once.
-    void check_self_intersections(const std::string& name) const {
+    /// The pairs of triangles that intersect each other anywhere but in the vertices and edges
+    /// they share (exact test, intersect.hpp), and in (fa, fb) the first (lowest indices): pairs
+    /// of BVH nodes with touching boxes are descended together, each triangle pair is met once.
+    long count_self_intersections(const std::string& name, std::size_t& fa, std::size_t& fb) const {
         const auto t0 = std::chrono::steady_clock::now();
         long pairs = 0, candidates = 0;
-        std::size_t fa = 0, fb = 0;
+        fa = 0;
+        fb = 0;
         const auto tri_box = [&](std::size_t t) {
             Aabb b;
             for (int k = 0; k < 3; ++k)
@@ -236,6 +250,12 @@ private:
                    "intersecting, {:.3f} s",
                    name, face_n_.size(), candidates, pairs,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        return pairs;
+    }
+    /// Refuses a surface that intersects itself, naming the first pair and where it meets.
+    void check_self_intersections(const std::string& name) const {
+        std::size_t fa = 0, fb = 0;
+        const long pairs = count_self_intersections(name, fa, fb);
         if (pairs == 0)
             return;
         const Vec3 x = *intersect_pair(fa, fb);
@@ -440,6 +460,15 @@ void write_stl(const std::string& path, const TriangleSoup& soup) {
 
 ShapePtr make_stl_solid(TriangleSoup soup, const std::string& name) {
     return std::make_shared<StlSolid>(std::move(soup), name);
+}
+
+std::size_t self_intersections(TriangleSoup soup, Vec3* first) {
+    const StlSolid solid(std::move(soup), "surface", false);
+    Vec3 x;
+    const long pairs = solid.intersections(x);
+    if (first && pairs > 0)
+        *first = x;
+    return static_cast<std::size_t>(pairs);
 }
 
 ShapePtr load_stl(const std::string& path) {

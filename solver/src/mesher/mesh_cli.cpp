@@ -182,13 +182,13 @@ int MeshCli::run() {
               s.t_place, s.t_relax, s.relax_steps, s.t_delaunay, s.t_cleanup, s.t_optimise,
               s.t_total, static_cast<double>(r.tets) / s.t_total);
     if (s.boundary_faces_off_surface > 0 || s.boundary_edges_nonmanifold > 0 ||
-        s.interface_crossings > 0)
+        s.boundary_self_intersections > 0 || s.interface_crossings > 0)
         log::warn("mesh: {} boundary faces off the surface, {} boundary edges of more than two "
-                  "boundary faces, {} tets crossing an interface (-v lists the first ten of "
-                  "each): usually a wall, gap, rod or sharp edge of the object thinner than the "
-                  "size ({:.4g} m)",
-                  s.boundary_faces_off_surface, s.boundary_edges_nonmanifold, s.interface_crossings,
-                  sc.options.size);
+                  "boundary faces, {} pairs of boundary faces that intersect (overlapping "
+                  "tets), {} tets crossing an interface (-v lists where): usually a wall, gap, "
+                  "rod or sharp edge of the object thinner than the size ({:.4g} m)",
+                  s.boundary_faces_off_surface, s.boundary_edges_nonmanifold,
+                  s.boundary_self_intersections, s.interface_crossings, sc.options.size);
     print_report(r, json_);
     return 0;
 }

@@ -464,6 +464,31 @@ void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& 
             }
             ++st.boundary_edges_nonmanifold;
         }
+    // Overlapping tets show as a boundary that intersects itself (the STL solid's exact test);
+    // it needs a closed, manifold boundary, so only then.
+    st.boundary_self_intersections = 0;
+    if (st.boundary_edges_nonmanifold == 0 && st.boundary_faces >= 4) {
+        geometry::TriangleSoup soup;
+        std::unordered_map<std::int32_t, int> vid;
+        for (const auto& [k, n] : count)
+            if (n == 1)
+                for (std::int32_t v : k) {
+                    const auto [it, added] = vid.try_emplace(v, static_cast<int>(vid.size()));
+                    if (added)
+                        soup.vertices.push_back(g.node(static_cast<std::size_t>(v)));
+                    soup.triangles.push_back(it->second);
+                }
+        try {
+            Vec3 x;
+            st.boundary_self_intersections = geometry::self_intersections(std::move(soup), &x);
+            if (st.boundary_self_intersections > 0)
+                log::debug("boundary faces intersecting each other (overlapping tets): {} pairs, "
+                           "the first at ({:.4f}, {:.4f}, {:.4f})",
+                           st.boundary_self_intersections, x.x, x.y, x.z);
+        } catch (const std::runtime_error& e) { // a zero-area boundary face
+            log::debug("boundary self-intersection check skipped: {}", e.what());
+        }
+    }
     st.interface_crossings = 0;
     if (d.bodies().size() > 1) {
         for (std::size_t t = 0; t < nt; ++t) {
@@ -1399,7 +1424,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             if (!c.kind.empty())
                 check_mesh(d, c.grid, c.kind, 0.1 * mean_edge, cs);
             off_surface[k] = cs.boundary_faces_off_surface;
-            nonmanifold[k] = cs.boundary_edges_nonmanifold;
+            nonmanifold[k] = cs.boundary_edges_nonmanifold + cs.boundary_self_intersections;
         }
         const auto eligible_within = [&](double bound) {
             std::vector<std::uint8_t> e(cands.size(), 0);
@@ -1423,7 +1448,9 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
                       c.name, c.grid.num_nodes(), 100 * node_change[k], c.grid.num_tets(),
                       c.opt.q_min_after, c.opt.q_mean_after, 100 * volume_change[k], off_surface[k],
                       nonmanifold[k] > 0
-                          ? fmt::format(", {} non-manifold boundary edges", nonmanifold[k])
+                          ? fmt::format(", {} non-manifold boundary edges or intersecting "
+                                        "boundary face pairs",
+                                        nonmanifold[k])
                           : std::string(),
                       c.seconds, eligible[k] ? "" : " (not eligible)");
         }

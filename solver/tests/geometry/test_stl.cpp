@@ -201,6 +201,13 @@ TEST(Stl, TwoOverlappingBoxesInOneFileAreRefused) {
     const Vec3 x{std::stod(m[4]), std::stod(m[5]), std::stod(m[6])};
     EXPECT_LT(cube_surface_distance(x, {0, 0, 0}, 1), 1e-6);
     EXPECT_LT(cube_surface_distance(x, {0.5, 0.5, 0.5}, 1), 1e-6);
+    // self_intersections (the mesher's check of its own boundary) counts the same pairs and
+    // names a point on both surfaces; one cube alone has none.
+    Vec3 y;
+    EXPECT_EQ(static_cast<long>(self_intersections(s, &y)), brute_force_pairs(s));
+    EXPECT_LT(cube_surface_distance(y, {0, 0, 0}, 1), 1e-6);
+    EXPECT_LT(cube_surface_distance(y, {0.5, 0.5, 0.5}, 1), 1e-6);
+    EXPECT_EQ(self_intersections(cube_soup()), 0u);
 }
 
 TEST(Stl, SurfacePushedThroughItselfIsRefused) {

@@ -63,6 +63,19 @@ TEST(Mesher, ARodTwoTetsAcrossHasAManifoldBoundary) {
     check_mesh(box, bow, std::vector<NodeKind>(6, NodeKind::surface), 0.1, st);
     EXPECT_EQ(st.boundary_faces, 8u);
     EXPECT_EQ(st.boundary_edges_nonmanifold, 1u);
+    // ... and overlapping tets: two corner tets, the second shifted by (0.2, 0.2, 0.2) into the
+    // first. Each alone is sound; their boundaries cross (the STL solid's exact test).
+    TetGrid two;
+    for (const Vec3& o : {Vec3{0, 0, 0}, Vec3{0.2, 0.2, 0.2}})
+        for (const Vec3& x : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}})
+            two.add_node(o + x);
+    two.tets = {0, 1, 2, 3, 4, 5, 6, 7};
+    two.region = {1, 1};
+    MeshStats so;
+    check_mesh(box, two, std::vector<NodeKind>(8, NodeKind::surface), 0.1, so);
+    EXPECT_EQ(so.boundary_edges_nonmanifold, 0u);
+    EXPECT_GT(so.boundary_self_intersections, 0u);
+    EXPECT_EQ(r.stats.boundary_self_intersections, 0u); // the rod's own boundary
 }
 
 TEST(Mesher, PolishRaisesTheMeanAndKeepsTheWorstTets) {

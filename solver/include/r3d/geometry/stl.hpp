@@ -27,6 +27,10 @@ void write_stl(const std::string& path, const TriangleSoup& soup);
 /// A closed surface as a solid; throws std::runtime_error for any of the defects above.
 ShapePtr make_stl_solid(TriangleSoup soup, const std::string& name);
 ShapePtr load_stl(const std::string& path);
+/// The pairs of triangles of a closed, manifold surface that intersect anywhere but in the
+/// vertices and edges they share (the test make_stl_solid refuses by), and in `first` where the
+/// first pair meets; throws std::runtime_error for the other defects above.
+std::size_t self_intersections(TriangleSoup soup, Vec3* first = nullptr);
 /// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5); `region`
 /// is 0 for the face, 1..3 for edges ab, bc, ca, 4..6 for vertices a, b, c.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region);

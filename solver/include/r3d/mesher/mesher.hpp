@@ -52,10 +52,11 @@ struct MeshStats {
     int relax_steps = 0;
     std::size_t delaunay_cells = 0, outside_cells = 0, peeled = 0;
     std::size_t boundary_faces = 0;
-    std::size_t boundary_faces_off_surface = 0; ///< boundary faces not on the object's surface
-    std::size_t boundary_edges_nonmanifold = 0; ///< boundary edges of more than two boundary faces
-    std::size_t interface_crossings = 0;        ///< tets with nodes strictly inside two bodies
-    std::size_t interface_nodes = 0;            ///< Steiner nodes added to conform interfaces
+    std::size_t boundary_faces_off_surface = 0;  ///< boundary faces not on the object's surface
+    std::size_t boundary_edges_nonmanifold = 0;  ///< boundary edges of more than two boundary faces
+    std::size_t boundary_self_intersections = 0; ///< pairs of boundary faces that intersect
+    std::size_t interface_crossings = 0;         ///< tets with nodes strictly inside two bodies
+    std::size_t interface_nodes = 0;             ///< Steiner nodes added to conform interfaces
     OptimiseStats optimise;
     double t_place = 0, t_relax = 0, t_delaunay = 0, t_cleanup = 0, t_optimise = 0,
            t_total = 0; ///< s
@@ -104,8 +105,9 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt);
 /// Boundary faces with a node off the surface or whose centroid lies farther than
 /// max(tol, 0.2 x its longest edge) from the object's surface (a chord of a curved surface lies
 /// e^2 / (8 R) off it), boundary edges shared by more than two boundary faces (a non-manifold
-/// boundary), and tets with nodes strictly inside two different bodies (a non-conforming
-/// interface).
+/// boundary), pairs of boundary faces that intersect (overlapping tets; counted when the
+/// boundary is manifold), and tets with nodes strictly inside two different bodies (a
+/// non-conforming interface).
 void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& kind, double tol,
                 MeshStats& st);
 
