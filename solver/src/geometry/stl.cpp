@@ -58,11 +58,11 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
     return a + ab * (vb * den) + ac * (vc * den);
 }
 
-namespace {
-
 std::int64_t edge_key(int a, int b) {
     return (static_cast<std::int64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
+
+namespace {
 
 class StlSolid final : public Shape {
 public:
@@ -175,13 +175,13 @@ public:
         return std::abs(vol);
     }
 
-    /// self_intersections(): the pair count and where the first pair meets.
-    long intersections(Vec3& first) const {
+    /// self_intersections(): the pair count and, if asked, where the first pair meets.
+    std::size_t intersections(Vec3* first) const {
         std::size_t fa = 0, fb = 0;
         const long pairs = count_self_intersections("surface", fa, fb);
-        if (pairs > 0)
-            first = *intersect_pair(fa, fb);
-        return pairs;
+        if (first && pairs > 0)
+            *first = *intersect_pair(fa, fb);
+        return static_cast<std::size_t>(pairs);
     }
 
 private:
@@ -463,12 +463,7 @@ ShapePtr make_stl_solid(TriangleSoup soup, const std::string& name) {
 }
 
 std::size_t self_intersections(TriangleSoup soup, Vec3* first) {
-    const StlSolid solid(std::move(soup), "surface", false);
-    Vec3 x;
-    const long pairs = solid.intersections(x);
-    if (first && pairs > 0)
-        *first = x;
-    return static_cast<std::size_t>(pairs);
+    return StlSolid(std::move(soup), "surface", false).intersections(first);
 }
 
 ShapePtr load_stl(const std::string& path) {

@@ -212,11 +212,12 @@ FaceKey sorted_face(const std::int32_t* t, int f) {
     return k;
 }
 
-/// The undirected edge (u, v) of two node indices as one key.
-std::uint64_t edge_key(std::int32_t u, std::int32_t v) {
-    const auto a = static_cast<std::uint32_t>(std::min(u, v)),
-               b = static_cast<std::uint32_t>(std::max(u, v));
-    return (static_cast<std::uint64_t>(a) << 32) | b;
+using geometry::edge_key;
+
+/// Adds `delta` to the count of each of face k's three edges.
+void count_face_edges(std::unordered_map<std::int64_t, int>& edges, const FaceKey& k, int delta) {
+    for (std::size_t q = 0; q < 3; ++q)
+        edges[edge_key(k[q], k[(q + 1) % 3])] += delta;
 }
 
 /// Peels boundary tets that are flat slivers spanned by surface nodes (their removal leaves the
@@ -249,15 +250,10 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
             }
     }
     // Boundary faces per edge, kept up to date as tets are peeled.
-    std::unordered_map<std::uint64_t, int> edge_open;
-    const auto add_open = [&](const FaceKey& k, int delta) {
-        for (int q = 0; q < 3; ++q)
-            edge_open[edge_key(k[static_cast<std::size_t>(q)],
-                               k[static_cast<std::size_t>((q + 1) % 3)])] += delta;
-    };
+    std::unordered_map<std::int64_t, int> edge_open;
     for (const auto& [k, n] : count)
         if (n == 1)
-            add_open(k, 1);
+            count_face_edges(edge_open, k, 1);
     // Tet tt alone forms a fan round one of its edges shared by > 2 boundary faces: both its
     // faces through that edge (those opposite the edge's other two corners) are open.
     constexpr int kEdge[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
@@ -310,7 +306,10 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
                 for (int f = 0; f < 4; ++f) {
                     const FaceKey k = sorted_face(tt, f);
                     const int n = --count[k];
-                    add_open(k, n == 1 ? 1 : n == 0 ? -1 : 0); // exposed, or gone
+                    count_face_edges(edge_open, k,
+                                     n == 1   ? 1
+                                     : n == 0 ? -1
+                                              : 0); // exposed, or gone
                 }
             }
         }
@@ -422,10 +421,12 @@ void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& 
             ++count[sorted_face(&g.tets[4 * t], f)];
     st.boundary_faces = 0;
     st.boundary_faces_off_surface = 0;
+    std::unordered_map<std::int64_t, int> edge_faces; // boundary faces per edge
     for (const auto& [k, n] : count) {
         if (n != 1)
             continue;
         ++st.boundary_faces;
+        count_face_edges(edge_faces, k, 1);
         bool on = true;
         for (std::int32_t v : k)
             on = on && kind[static_cast<std::size_t>(v)] != NodeKind::interior;
@@ -445,13 +446,6 @@ void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& 
     // A closed, manifold boundary has every boundary edge on exactly two boundary faces; more
     // means two fans of tets meet along the edge (a notch between them, or, once nodes have
     // moved, an overlap).
-    std::unordered_map<std::uint64_t, int> edge_faces;
-    edge_faces.reserve(3 * st.boundary_faces);
-    for (const auto& [k, n] : count)
-        if (n == 1)
-            for (int q = 0; q < 3; ++q)
-                ++edge_faces[edge_key(k[static_cast<std::size_t>(q)],
-                                      k[static_cast<std::size_t>((q + 1) % 3)])];
     st.boundary_edges_nonmanifold = 0;
     for (const auto& [e, n] : edge_faces)
         if (n > 2) {

@@ -10,6 +10,7 @@
 // atoms): nodes are placed on the surface only.
 #include "r3d/geometry/shape.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ ShapePtr load_stl(const std::string& path);
 /// vertices and edges they share (the test make_stl_solid refuses by), and in `first` where the
 /// first pair meets; throws std::runtime_error for the other defects above.
 std::size_t self_intersections(TriangleSoup soup, Vec3* first = nullptr);
+/// The undirected edge (a, b) of two vertex indices (>= 0) as one key: min << 32 | max.
+std::int64_t edge_key(int a, int b);
 /// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5); `region`
 /// is 0 for the face, 1..3 for edges ab, bc, ca, 4..6 for vertices a, b, c.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region);
