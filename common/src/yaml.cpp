@@ -138,6 +138,11 @@ void Node::fail(std::string_view what) const {
     throw InputError(fmt::format("{}: {}", where(), what));
 }
 
+bool Node::is_quoted() const {
+    // yaml-cpp tags a quoted (single, double) or block scalar "!" and a plain one "?".
+    return node_.IsScalar() && node_.Tag() == "!";
+}
+
 std::string Node::kind() const {
     if (!node_.IsDefined() || node_.IsNull())
         return "nothing";
@@ -218,6 +223,8 @@ void Node::expect_keys(const std::vector<std::string>& allowed) const {
 double Node::as_number(Range r) const {
     if (!node_.IsScalar())
         fail(fmt::format("expected a number, got {}", kind()));
+    if (is_quoted())
+        fail(fmt::format("expected a number, got the quoted text {} (remove the quotes)", kind()));
     double x = 0.0;
     if (!YAML::convert<double>::decode(node_, x))
         fail(fmt::format("expected a number, got {}", kind()));
@@ -243,6 +250,9 @@ std::string Node::as_string() const {
 
 bool Node::as_bool() const {
     bool b = false;
+    if (node_.IsScalar() && is_quoted())
+        fail(fmt::format("expected true or false, got the quoted text {} (remove the quotes)",
+                         kind()));
     if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, b))
         fail(fmt::format("expected true or false, got {}", kind()));
     return b;

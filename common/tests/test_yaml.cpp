@@ -152,6 +152,24 @@ TEST(YamlErrors, BadBooleanAndChoice) {
                    "'mie_gruneisen'?");
 }
 
+// 15b. a quoted value is text: not a number or a boolean, even when it reads as one
+TEST(YamlErrors, QuotedNumberOrBooleanIsText) {
+    auto msg = error_of("size: [0.5, '0.5', 1]\n", [](const Node& r) { r.vec3("size"); });
+    EXPECT_EQ(msg, "scene.yaml:1:13: size[1]: expected a number, got the quoted text '0.5' "
+                   "(remove the quotes)");
+    msg = error_of("k: \"2\"\n", [](const Node& r) { r.number("k"); });
+    EXPECT_EQ(msg, "scene.yaml:1:4: k: expected a number, got the quoted text '2' (remove the "
+                   "quotes)");
+    msg = error_of("friction: 'true'\n", [](const Node& r) { r.boolean("friction"); });
+    EXPECT_EQ(msg, "scene.yaml:1:11: friction: expected true or false, got the quoted text "
+                   "'true' (remove the quotes)");
+    // Plain scalars still read, and a quoted string is still a string.
+    const Node ok = Node::load_string("k: 2\nf: true\nname: '7'\n", "scene.yaml");
+    EXPECT_DOUBLE_EQ(ok.number("k"), 2.0);
+    EXPECT_TRUE(ok.boolean("f"));
+    EXPECT_EQ(ok.string("name"), "7");
+}
+
 // 16. out of a closed range
 TEST(YamlErrors, OutOfRange) {
     const auto msg = error_of("courant: 1.5\n",

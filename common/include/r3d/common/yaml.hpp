@@ -72,6 +72,7 @@ public:
     bool is_scalar() const { return node_.IsScalar(); }
     bool is_null() const { return !node_.IsDefined() || node_.IsNull(); }
     std::string kind() const; ///< "a map", "a sequence", "a scalar 'abc'", "nothing"
+    bool is_quoted() const;   ///< a scalar written in quotes (text, never a number or a boolean)
 
     bool has(std::string_view key) const;
     /// The child map entry; missing -> "PATH: missing required field 'key'".
