@@ -61,6 +61,8 @@ endfunction()
 r3d_bad_scene(unknown_material
     "unknown_material.yaml:[0-9]+:[0-9]+: bodies\\[0\\]\\.material: unknown material 'Alu'; did you mean 'Al'")
 r3d_bad_scene(wall_normal_zero "wall_normal_zero.yaml:[0-9]+:[0-9]+: walls\\[0\\]\\.normal: must have non-zero length")
+r3d_bad_scene(quoted_number
+    "quoted_number.yaml:9:24: bodies\\[0\\]\\.box\\.size\\[1\\]: expected a number, got the quoted text '0\\.01' \\(remove the quotes\\)")
 r3d_bad_scene(negative_end_time "negative_end_time.yaml:1:11: end_time: must be > 0, got -1e-05")
 r3d_bad_scene(courant_unstable
     "blow-up at t = [0-9.e+-]+ s \\(cycle [0-9]+\\): element [0-9]+ at \\([-0-9.e, ]+\\) m ")
