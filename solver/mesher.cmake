@@ -62,6 +62,8 @@ r3d_mesh_cli_fail(overlap
 r3d_mesh_cli_fail(empty_csg "empty_csg.yaml: body 'ghost' is empty")
 r3d_mesh_cli_fail(curvature_and_grading
                   "curvature_and_grading.yaml:5:.*curvature: cannot be combined with 'grading'")
+r3d_mesh_cli_fail(thickness_min
+                  "thickness_min.yaml:4:.*mesh.thickness.min: must be below the mesh size 0.1 m, got 0.2")
 r3d_mesh_cli_fail(shell_fraction
                   "shell_fraction.yaml:4:.*shell_rings\\[1\\]: expected a whole number, got '10.5'")
 r3d_mesh_cli_fail(shell_and_grading

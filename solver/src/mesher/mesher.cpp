@@ -102,7 +102,7 @@ std::size_t insert_nodes(const Domain& d, NodeSet& nodes, const Cells& c, double
         int b = 0;
         // Curvature-refined sizes: judged by the local size (uniform and feature-graded sizes
         // keep h, their smallest size, as before).
-        const double hc = sf.curvature_refined() ? sf(cc) : h;
+        const double hc = sf.refined() ? sf(cc) : h;
         if (r > insert_above * hc && d.sdf(cc) < 0 && d.boundary_distance(cc, b) > gap * hc)
             add.push_back(cc);
     }
@@ -110,7 +110,7 @@ std::size_t insert_nodes(const Domain& d, NodeSet& nodes, const Cells& c, double
     std::vector<Vec3> kept;
     for (const Vec3& p : add) {
         bool close = false;
-        const double hp = sf.curvature_refined() ? sf(p) : h;
+        const double hp = sf.refined() ? sf(p) : h;
         for (std::size_t k = kept.size(); k-- > 0 && !close;)
             close = norm2(kept[k] - p) < 0.25 * hp * hp;
         if (!close)
@@ -165,7 +165,7 @@ std::size_t add_interface_nodes(const Domain& d, NodeSet& nodes, const Cells& c,
     const std::size_t n0 = nodes.size();
     for (const auto& a : add) {
         bool close = false;
-        const double ha = sf.curvature_refined() ? sf(a.x) : h;
+        const double ha = sf.refined() ? sf(a.x) : h;
         for (std::size_t i = 0; i < nodes.size() && !close; ++i)
             close = nodes.kind[i] != NodeKind::interior && norm2(nodes.x[i] - a.x) < 0.04 * ha * ha;
         if (!close) {

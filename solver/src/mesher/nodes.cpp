@@ -48,6 +48,32 @@ bool same_surface(const geometry::Atom& x, const geometry::Atom& y, double tol) 
     return std::abs(std::abs(dot(x.n, y.n)) - 1.0) < 1e-12 && norm(dp - dot(dp, y.n) * y.n) <= tol;
 }
 
+/// The distance t in (t0, tmax] along p + t dir at which g first becomes >= 0 (g < 0 at t0), by
+/// sphere tracing (steps of |g|, at least `step`; g is a distance bound) and bisection.
+template <class G>
+std::optional<double> first_crossing(const G& g, const Vec3& p, const Vec3& dir, double t0,
+                                     double tmax, double step) {
+    double t = t0;
+    double v = g(p + dir * t);
+    if (!(v < 0))
+        return std::nullopt;
+    while (t < tmax) {
+        const double tn = std::min(tmax, t + std::max(-v, step));
+        const double vn = g(p + dir * tn);
+        if (vn >= 0) {
+            double lo = t, hi = tn;
+            for (int i = 0; i < 40 && hi - lo > 1e-9 * tmax; ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (g(p + dir * mid) < 0 ? lo : hi) = mid;
+            }
+            return hi;
+        }
+        t = tn;
+        v = vn;
+    }
+    return std::nullopt;
+}
+
 /// A lateral cylinder patch filled by a shell: the atom and its axial range.
 struct ShellPatch {
     geometry::Atom cyl;
@@ -231,6 +257,116 @@ SizeField::SizeField(const Domain& d, const Sizing& s) : s_(s), h_min_(s.h) {
             h_min_ = std::min(h_min_, h0);
         }
     }
+    if (s.thickness > 0)
+        add_thin_parts(d);
+}
+
+void SizeField::add_thin_parts(const Domain& d) {
+    const double h = s_.h;
+    const double across = s_.thickness;
+    const double floor_h = s_.thickness_min > 0 ? s_.thickness_min : 0.25 * h;
+    const double tmax = across * h;
+    const double g = 0.4 * h;
+    auto domain_gap = [&](const Vec3& x) { return -d.sdf(x); }; // < 0 outside the object
+    auto domain_normal = [&](const Vec3& x) {
+        const double e = 1e-7 * h;
+        const Vec3 n{d.sdf(x + Vec3{e, 0, 0}) - d.sdf(x - Vec3{e, 0, 0}),
+                     d.sdf(x + Vec3{0, e, 0}) - d.sdf(x - Vec3{0, e, 0}),
+                     d.sdf(x + Vec3{0, 0, e}) - d.sdf(x - Vec3{0, 0, e})};
+        const double l = norm(n);
+        return l > 0 ? n * (1.0 / l) : n;
+    };
+    for (std::size_t b = 0; b < d.bodies().size(); ++b) {
+        const auto& shape = *d.bodies()[b].shape;
+        const auto slabs = detail::lattice_slabs(shape.bounds().grown(g), g, 0.0, false,
+                                                 [&](const Vec3& x) -> std::optional<Vec3> {
+                                                     if (std::abs(shape.sdf(x)) > g)
+                                                         return std::nullopt;
+                                                     const Vec3 p = shape.project(x, 6);
+                                                     if (std::abs(shape.sdf(p)) > 1e-7 * h)
+                                                         return std::nullopt;
+                                                     return p;
+                                                 });
+        std::vector<Vec3> pts;
+        for (const auto& sl : slabs)
+            pts.insert(pts.end(), sl.begin(), sl.end());
+        std::vector<double> h0(pts.size(), h);
+        const auto np = static_cast<long>(pts.size());
+#pragma omp parallel for schedule(dynamic, 64)
+        for (long i = 0; i < np; ++i) {
+            const Vec3& p = pts[static_cast<std::size_t>(i)];
+            const Vec3 n = shape.gradient(p);
+            double t = 1e300;
+            // Through the body: where the inward ray leaves it, facing back.
+            const auto in = first_crossing([&](const Vec3& y) { return shape.sdf(y); }, p, n * -1.0,
+                                           1e-3 * h, tmax, 0.02 * h);
+            if (in && dot(shape.gradient(p - n * *in), n) < -0.5)
+                t = *in;
+            // Across a gap: where the outward ray re-enters the object (not at an interface).
+            if (domain_gap(p + n * (1e-3 * h)) < 0) {
+                const auto out = first_crossing(domain_gap, p, n, 1e-3 * h, tmax, 0.02 * h);
+                if (out && dot(domain_normal(p + n * *out), n) < -0.5)
+                    t = std::min(t, *out);
+            }
+            if (t < tmax)
+                h0[static_cast<std::size_t>(i)] = std::max(floor_h, t / across);
+        }
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            if (h0[i] < h)
+                thin_.push_back({pts[i], h0[i]});
+    }
+    if (thin_.empty())
+        return;
+    for (const auto& t : thin_)
+        h_min_ = std::min(h_min_, t.h0);
+    thin_tree_.reserve(2 * thin_.size() / 8 + 2);
+    build_thin(0, static_cast<std::uint32_t>(thin_.size()));
+}
+
+std::int32_t SizeField::build_thin(std::uint32_t begin, std::uint32_t end) {
+    ThinNode nd{{}, 1e300, begin, end};
+    for (std::uint32_t i = begin; i < end; ++i) {
+        nd.box.add(thin_[i].p);
+        nd.h0_min = std::min(nd.h0_min, thin_[i].h0);
+    }
+    const auto id = static_cast<std::int32_t>(thin_tree_.size());
+    thin_tree_.push_back(nd);
+    if (end - begin > 8) {
+        // Split at the median of the longest side (nth_element: deterministic for equal input).
+        const Vec3 sz = nd.box.size();
+        const int axis = sz.x >= sz.y && sz.x >= sz.z ? 0 : (sz.y >= sz.z ? 1 : 2);
+        const std::uint32_t mid = begin + (end - begin) / 2;
+        auto coord = [axis](const Thin& t) {
+            return axis == 0 ? t.p.x : (axis == 1 ? t.p.y : t.p.z);
+        };
+        std::nth_element(thin_.begin() + begin, thin_.begin() + mid, thin_.begin() + end,
+                         [&](const Thin& a, const Thin& b) { return coord(a) < coord(b); });
+        const std::int32_t l = build_thin(begin, mid);
+        const std::int32_t r = build_thin(mid, end);
+        thin_tree_[static_cast<std::size_t>(id)].left = l;
+        thin_tree_[static_cast<std::size_t>(id)].right = r;
+    }
+    return id;
+}
+
+void SizeField::query_thin(std::int32_t node, const Vec3& x, double& hx) const {
+    const ThinNode& nd = thin_tree_[static_cast<std::size_t>(node)];
+    const Vec3 q = geometry::vmin(geometry::vmax(x, nd.box.lo), nd.box.hi);
+    if (nd.h0_min + s_.thickness_rate * norm(x - q) >= hx)
+        return;
+    if (nd.left < 0) {
+        for (std::uint32_t i = nd.begin; i < nd.end; ++i)
+            hx = std::min(hx, thin_[i].h0 + s_.thickness_rate * norm(x - thin_[i].p));
+        return;
+    }
+    // The nearer child first, so the farther one is more often pruned.
+    const ThinNode& l = thin_tree_[static_cast<std::size_t>(nd.left)];
+    const Vec3 ql = geometry::vmin(geometry::vmax(x, l.box.lo), l.box.hi);
+    const ThinNode& r = thin_tree_[static_cast<std::size_t>(nd.right)];
+    const Vec3 qr = geometry::vmin(geometry::vmax(x, r.box.lo), r.box.hi);
+    const bool left_first = norm2(x - ql) <= norm2(x - qr);
+    query_thin(left_first ? nd.left : nd.right, x, hx);
+    query_thin(left_first ? nd.right : nd.left, x, hx);
 }
 
 double SizeField::operator()(const Vec3& x) const {
@@ -243,6 +379,8 @@ double SizeField::operator()(const Vec3& x) const {
     }
     for (const auto& c : curved_)
         hx = std::min(hx, c.h0 + s_.curvature_rate * std::abs(c.atom.value(x)));
+    if (!thin_tree_.empty())
+        query_thin(0, x, hx);
     return hx;
 }
 
@@ -319,13 +457,14 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     const double smallest = std::min(sz.x, std::min(sz.y, sz.z));
     if (!(h > 0))
         throw std::invalid_argument("mesh size must be > 0, got " + std::to_string(h));
-    if (h > 0.5 * smallest)
+    const SizeField sf(d, opt.sizing);
+    // Thickness-refined: the finest size is what must fit.
+    if ((opt.sizing.thickness > 0 ? sf.h_min() : h) > 0.5 * smallest)
         throw std::invalid_argument("mesh size " + std::to_string(h) +
                                     " m is larger than half the object's smallest extent (" +
                                     std::to_string(smallest) + " m)");
-    const SizeField sf(d, opt.sizing);
     const bool graded = opt.sizing.h_max > h;
-    const bool curved = sf.curvature_refined();
+    const bool curved = sf.refined();
     auto hloc = [&](const Vec3& x) { return sf.varies() ? sf(x) : h; };
 
     NodeSet nodes;
@@ -477,10 +616,18 @@ RelaxStats relax_nodes(const Domain& d, NodeSet& nodes, const Sizing& sizing,
                                             d.sdf(nodes.x[i]) < -opt.free_depth * r0[i]);
     }
     const double rmax = *std::max_element(r0.begin(), r0.end());
+    // A pair interacts nearer than cutoff (r0_i + r0_j) / 2, so node i looks as far as
+    // cutoff (r0_i + rmax) / 2. With a size refined below h (curvature, thickness: down to h/20)
+    // the cells are smaller than that range (at least rmax / 4), so the fine nodes do not scan
+    // the coarse range's many fine neighbours (the thin-walled cup of the mesher README: relax
+    // 31 s -> 13 s); otherwise one cell of rmax, as before (the same sums in the same order).
+    const double cell_r0 = sf.refined() && !r0_per_node
+                               ? std::max(*std::min_element(r0.begin(), r0.end()), 0.25 * rmax)
+                               : rmax;
     std::vector<Vec3> v(n), f(n);
     std::vector<double> clear(n, 0.0); // see the interior-node constraint below
     for (st.steps = 0; st.steps < opt.max_steps; ++st.steps) {
-        const CellList cl(nodes.x, opt.cutoff * rmax);
+        const CellList cl(nodes.x, opt.cutoff * cell_r0);
         // Forces: each node sums its own neighbours in cell order (deterministic).
 #pragma omp parallel for schedule(static) if (n > 20000)
         for (std::size_t i = 0; i < n; ++i) {
@@ -490,7 +637,7 @@ RelaxStats relax_nodes(const Domain& d, NodeSet& nodes, const Sizing& sizing,
             }
             Vec3 fi{};
             const Vec3 xi = nodes.x[i];
-            cl.for_neighbours(xi, opt.cutoff * rmax, [&](std::int32_t j) {
+            cl.for_neighbours(xi, opt.cutoff * 0.5 * (r0[i] + rmax), [&](std::int32_t j) {
                 if (static_cast<std::size_t>(j) == i)
                     return;
                 const Vec3 dx = xi - nodes.x[static_cast<std::size_t>(j)];
@@ -569,7 +716,7 @@ RelaxStats relax_nodes(const Domain& d, NodeSet& nodes, const Sizing& sizing,
     // Density control: drop nodes closer than merge_ratio r0 to an earlier kept node (constrained
     // nodes come first in the set, so an interior node yields to a surface node).
     {
-        const CellList cl(nodes.x, rmax);
+        const CellList cl(nodes.x, cell_r0);
         std::vector<std::uint8_t> keep(n, 1);
         for (std::size_t i = 0; i < n; ++i) {
             if (nodes.kind[i] == NodeKind::corner)

@@ -19,7 +19,7 @@ MeshScene load_mesh_scene(const std::string& path) {
     MeshScene sc;
     const auto m = root["mesh"];
     m.expect_keys({"size", "target_tets", "seed", "optimise", "relax_steps", "optimise_passes",
-                   "grading", "curvature", "advanced"});
+                   "grading", "curvature", "thickness", "advanced"});
     if (m.has("size") == m.has("target_tets"))
         m.fail("give exactly one of 'size' (m) and 'target_tets'");
     MeshOptions& o = sc.options;
@@ -105,23 +105,6 @@ MeshScene load_mesh_scene(const std::string& path) {
             m["target_tets"].fail("the object has no volume to fill");
         o.size = size_for_tets(vol, sc.target_tets, o.place.lattice_ratio);
     }
-    {
-        // A size the object cannot hold, named by its field (place_nodes checks it again).
-        geometry::Aabb bb;
-        for (const auto& b : sc.bodies)
-            bb.add(b.shape->bounds());
-        const geometry::Vec3 sz = bb.size();
-        const double smallest = std::min({sz.x, sz.y, sz.z});
-        if (!bb.empty() && o.size > 0.5 * smallest) {
-            const std::string why = fmt::format("is larger than half the object's smallest "
-                                                "extent ({:g} m)",
-                                                smallest);
-            if (m.has("size"))
-                m["size"].fail(fmt::format("mesh size {:g} m {}", o.size, why));
-            m["target_tets"].fail(fmt::format("{:g} tets give a mesh size of {:g} m, which {}",
-                                              sc.target_tets, o.size, why));
-        }
-    }
     if (const auto g = m.optional("grading")) {
         g->expect_keys({"h_max", "rate"});
         o.place.sizing.h_max = g->number("h_max", yaml::Range::positive());
@@ -138,9 +121,47 @@ MeshScene load_mesh_scene(const std::string& path) {
         if (m.has("grading"))
             (*cv).fail("cannot be combined with 'grading' (not implemented)");
     }
-    if (!o.place.shell_rings.empty() && (m.has("grading") || m.has("curvature")))
+    if (const auto th = m.optional("thickness")) {
+        // h <= t / across in every wall, rod or gap of thickness t < across * h.
+        th->expect_keys({"across", "rate", "min"});
+        o.place.sizing.thickness = th->number("across", yaml::Range::closed(1.0, 20.0));
+        o.place.sizing.thickness_rate =
+            th->number_or("rate", o.place.sizing.thickness_rate, yaml::Range::positive());
+        o.place.sizing.thickness_min = th->number_or("min", 0.25 * o.size, yaml::Range::positive());
+        if (o.place.sizing.thickness_min >= o.size)
+            (*th)["min"].fail(fmt::format("must be below the mesh size {:g} m, got {:g}", o.size,
+                                          o.place.sizing.thickness_min));
+        if (o.place.sizing.thickness_min < 0.05 * o.size)
+            (*th)["min"].fail(fmt::format("must be at least a twentieth of the mesh size {:g} m "
+                                          "(the finer lattice fills the whole box), got {:g}",
+                                          o.size, o.place.sizing.thickness_min));
+        if (m.has("grading"))
+            (*th).fail("cannot be combined with 'grading' (not implemented)");
+    }
+    {
+        // A size the object cannot hold, named by its field (place_nodes checks it again); with
+        // `thickness`, the finest size it allows is what must fit.
+        geometry::Aabb bb;
+        for (const auto& b : sc.bodies)
+            bb.add(b.shape->bounds());
+        const geometry::Vec3 sz = bb.size();
+        const double smallest = std::min({sz.x, sz.y, sz.z});
+        const std::string why =
+            fmt::format("is larger than half the object's smallest extent ({:g} m)", smallest);
+        const double finest = o.place.sizing.thickness > 0 ? o.place.sizing.thickness_min : o.size;
+        if (!bb.empty() && finest > 0.5 * smallest) {
+            if (o.place.sizing.thickness > 0)
+                m["thickness"].fail(fmt::format("the finest size {:g} m {}", finest, why));
+            if (m.has("size"))
+                m["size"].fail(fmt::format("mesh size {:g} m {}", o.size, why));
+            m["target_tets"].fail(fmt::format("{:g} tets give a mesh size of {:g} m, which {}",
+                                              sc.target_tets, o.size, why));
+        }
+    }
+    if (!o.place.shell_rings.empty() &&
+        (m.has("grading") || m.has("curvature") || m.has("thickness")))
         m["advanced"]["shell_rings"].fail(
-            "needs a uniform size: cannot be combined with 'grading' or 'curvature'");
+            "needs a uniform size: cannot be combined with 'grading', 'curvature' or 'thickness'");
     sc.echo = root.dump();
     return sc;
 }

@@ -235,7 +235,7 @@ TEST(Mesher, CurvatureSizingRefinesTheHoleAndKeepsItsVolume) {
     sz.curvature = 0.25;
     sz.curvature_rate = 0.3;
     const SizeField sf(d, sz);
-    EXPECT_TRUE(sf.curvature_refined());
+    EXPECT_TRUE(sf.refined());
     EXPECT_TRUE(Close(sf.h_min(), 0.0375, {.rel = 1e-14}));
     EXPECT_TRUE(Close(sf({0.5 + r, 0.5, 0.5}), 0.0375, {.rel = 1e-12}));       // on the hole
     EXPECT_TRUE(Close(sf({0.5 + r + 0.1, 0.5, 0.5}), 0.0675, {.rel = 1e-12})); // 0.1 m off
@@ -261,6 +261,64 @@ TEST(Mesher, CurvatureSizingRefinesTheHoleAndKeepsItsVolume) {
     const QualityReport qu = quality_report(mesh_domain(d, u).grid);
     ASSERT_EQ(qu.region_volumes.size(), 2u);
     EXPECT_LT(qu.region_volumes[1].second, 0.98 * rod_v);
+}
+
+TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
+    // tests/mesher/data/thin_plate.yaml: a 0.6 x 0.6 m plate 0.06 m thick at h = 0.1 with
+    // `thickness: {across: 2}`; uniform, the size is refused (more than half the thickness).
+    const MeshScene sc = load_mesh_scene(source_path("solver/tests/mesher/data/thin_plate.yaml"));
+    const double h = sc.options.size;
+    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const Sizing& sz = sc.options.place.sizing;
+    EXPECT_EQ(sz.thickness, 2.0);
+    EXPECT_EQ(sz.thickness_min, 0.25 * h); // the default floor
+    const SizeField sf(d, sz);
+    ASSERT_TRUE(sf.refined());
+    // A ray from a face crosses the plate in 0.06 m (the bisection to 1e-9 of its range): h0 =
+    // 0.03 there, so h is 0.03 on the faces, +0.3 per metre off them, and h far away. On an
+    // edge or corner the normal is a mixed one and the ray longer (up to 0.117 m measured).
+    EXPECT_TRUE(Close(sf.h_min(), 0.03, {.rel = 1e-6}));
+    std::size_t on_faces = 0;
+    for (const auto& t : sf.thin_samples()) {
+        const bool face = t.p.x > 0.01 && t.p.x < 0.59 && t.p.y > 0.01 && t.p.y < 0.59;
+        ASSERT_TRUE(face ? Close(t.h0, 0.03, {.rel = 1e-6}) : t.h0 >= 0.03 && t.h0 < h)
+            << t.p.x << " " << t.p.y << " " << t.p.z << ": " << t.h0;
+        on_faces += face;
+    }
+    EXPECT_GT(on_faces, 2 * 13 * 13u); // both faces, sampled 0.04 m apart
+    const double top = sf({0.3, 0.3, 0.06});
+    EXPECT_GE(top, 0.03 * (1 - 1e-6));
+    EXPECT_LE(top, 0.03 + 0.3 * 0.03); // a sample within 0.03 m (they are 0.04 m apart)
+    const double above = sf({0.3, 0.3, 0.06 + 0.1}); // 0.1 m off: 0.03 + 0.3 sqrt(0.1^2 + d^2)
+    EXPECT_GE(above, 0.06 * (1 - 1e-6));
+    EXPECT_LE(above, 0.06 + 0.0015);
+    EXPECT_EQ(sf({0.3, 0.3, 2.0}), h);
+    // A 1 m cube at the same h has no thin part: its edges and corners do not count (a ray
+    // from a face near an edge runs along the other face and leaves the cube opposite).
+    const Domain cube({{"cube", 1, make_box({0, 0, 0}, {1, 1, 1})}}, {});
+    EXPECT_FALSE(SizeField(cube, sz).refined());
+    // Nor does an 80-degree edge (the cube cut by a plane leaning 10 degrees out at x = 0.5):
+    // a ray from the top face 0.03 m from it meets the cut 0.17 m down, under the 0.2 m reach,
+    // but through a face whose normal is 100 degrees from the top's, not facing back.
+    const double c = std::cos(10 * std::numbers::pi / 180),
+                 s10 = std::sin(10 * std::numbers::pi / 180);
+    const Domain wedge({{"wedge", 1,
+                         make_intersection({make_box({0, 0, 0}, {1, 1, 1}),
+                                            make_half_space({0.5, 0, 1}, {c, 0, -s10})})}},
+                       {});
+    EXPECT_FALSE(SizeField(wedge, sz).refined());
+    // The mesh: watertight on the surface, manifold, the exact volume (a box), and the quality.
+    // Measured with the CLI: 4699 tets, Q 0.856 / 0.692, min dihedral 28.4 degrees.
+    const MeshResult r = mesh_domain(d, sc.options);
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+    EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
+    EXPECT_EQ(r.stats.boundary_self_intersections, 0u);
+    const QualityReport q = quality_report(r.grid);
+    EXPECT_EQ(q.inverted, 0u);
+    EXPECT_TRUE(Close(q.volume, 0.6 * 0.6 * 0.06, {.rel = 1e-9}));
+    EXPECT_GT(q.tets, 3000u);
+    EXPECT_GT(q.q_min, 0.6);
+    EXPECT_GT(q.q_mean, 0.83);
 }
 
 TEST(Mesher, EmptyCsgResultIsRefusedByName) {

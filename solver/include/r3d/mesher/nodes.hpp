@@ -61,6 +61,16 @@ struct Sizing {
     /// curvature * r >= h (large radii) do not refine.
     double curvature = 0.0;
     double curvature_rate = 0.3;
+    /// > 0: thickness-graded, `thickness` spacings across every thin wall, rod or gap. At each
+    /// point p of a surface sample (spacing 0.4 h) a ray is cast along the inward normal through
+    /// the body, and one along the outward normal through the empty space; where it leaves the
+    /// body (re-enters the object) at a distance t < thickness * h through a surface facing
+    /// back (normals more than 120 degrees apart, so a box's own edges do not count), the
+    /// spacing is at most max(thickness_min, t / thickness), growing back at `thickness_rate`
+    /// with the distance to p. thickness_min = 0: h / 4.
+    double thickness = 0.0;
+    double thickness_rate = 0.3;
+    double thickness_min = 0.0;
     double at(double feature_distance) const {
         return h_max > h ? std::min(h_max, h + grading * feature_distance) : h;
     }
@@ -72,21 +82,42 @@ public:
     SizeField(const Domain& d, const Sizing& s);
     /// h(x) (m).
     double operator()(const Vec3& x) const;
-    /// The smallest spacing anywhere (the refined atoms' curvature * r, else h).
+    /// The smallest spacing anywhere (the refined atoms' curvature * r, the thin parts'
+    /// t / thickness, else h).
     double h_min() const { return h_min_; }
-    /// Varies in space (graded or curvature-refined).
-    bool varies() const { return graded_ || !curved_.empty(); }
-    bool curvature_refined() const { return !curved_.empty(); }
+    /// Varies in space (graded, curvature- or thickness-refined).
+    bool varies() const { return graded_ || refined(); }
+    /// Finer than h somewhere (curvature or thickness).
+    bool refined() const { return !curved_.empty() || !thin_.empty(); }
+    /// The thin-part samples (point, spacing there), for reports and tests.
+    struct Thin {
+        Vec3 p;
+        double h0; ///< max(thickness_min, t / thickness)
+    };
+    const std::vector<Thin>& thin_samples() const { return thin_; }
 
 private:
     struct Curved {
         geometry::Atom atom;
         double h0; ///< curvature * r
     };
+    void add_thin_parts(const Domain& d);
     Sizing s_;
     bool graded_ = false;
     std::vector<Vec3> pts_; ///< feature-curve subsample (graded sizes)
     std::vector<Curved> curved_;
+    std::vector<Thin> thin_;
+    /// A kd-tree over thin_ (reordered by it): each node's box and smallest h0 bound the
+    /// spacing its samples can give, so a query visits only the ones that can lower it.
+    struct ThinNode {
+        geometry::Aabb box;
+        double h0_min;
+        std::uint32_t begin, end; ///< thin_[begin, end)
+        std::int32_t left = -1, right = -1;
+    };
+    std::int32_t build_thin(std::uint32_t begin, std::uint32_t end);
+    void query_thin(std::int32_t node, const Vec3& x, double& hx) const;
+    std::vector<ThinNode> thin_tree_;
     double h_min_ = 0.0;
 };
 
@@ -166,9 +197,11 @@ void CellList::for_neighbours(const Vec3& p, double radius, F&& f) const {
     int ci = 0, cj = 0, ck = 0;
     index(p, ci, cj, ck);
     const double r2 = radius * radius;
-    for (int k = std::max(ck - 1, 0); k <= std::min(ck + 1, nz_ - 1); ++k)
-        for (int j = std::max(cj - 1, 0); j <= std::min(cj + 1, ny_ - 1); ++j)
-            for (int i = std::max(ci - 1, 0); i <= std::min(ci + 1, nx_ - 1); ++i) {
+    // Cells within the radius (one each way when it is at most a cell).
+    const int m = std::max(1, static_cast<int>(std::ceil(radius / cell_)));
+    for (int k = std::max(ck - m, 0); k <= std::min(ck + m, nz_ - 1); ++k)
+        for (int j = std::max(cj - m, 0); j <= std::min(cj + m, ny_ - 1); ++j)
+            for (int i = std::max(ci - m, 0); i <= std::min(ci + m, nx_ - 1); ++i) {
                 const std::size_t c = (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny_) +
                                        static_cast<std::size_t>(j)) *
                                           static_cast<std::size_t>(nx_) +

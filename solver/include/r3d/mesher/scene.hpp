@@ -11,6 +11,8 @@
 //     grading: {h_max: 0.2, rate: 0.3}   # optional: h grows with distance to feature curves
 //     curvature: {fraction: 0.25, rate: 0.3} # optional: h <= fraction * r on cylinders and
 //                           # spheres of radius r (holes, rods), growing back to h at dh/dd = rate
+//     thickness: {across: 3, rate: 0.3, min: 0.02} # optional: h <= max(min, t / across) in
+//                           # walls, rods and gaps of thickness t < across * h (min: h / 4)
 //   bodies:
 //     - name: bar
 //       region: 1           # region (material) label of its tets
