@@ -186,9 +186,14 @@ int MeshCli::run() {
         log::warn("mesh: {} boundary faces off the surface, {} boundary edges of more than two "
                   "boundary faces, {} pairs of boundary faces that intersect (overlapping "
                   "tets), {} tets crossing an interface (-v lists where): usually a wall, gap, "
-                  "rod or sharp edge of the object thinner than the size ({:.4g} m)",
+                  "rod or sharp edge of the object thinner than the size ({:.4g} m){}",
                   s.boundary_faces_off_surface, s.boundary_edges_nonmanifold,
-                  s.boundary_self_intersections, s.interface_crossings, sc.options.size);
+                  s.boundary_self_intersections, s.interface_crossings, sc.options.size,
+                  sc.options.place.sizing.thickness > 0
+                      ? fmt::format(" (mesh.thickness refines down to min = {:.4g} m; gaps "
+                                    "need across: 3)",
+                                    sc.options.place.sizing.thickness_min)
+                      : std::string("; mesh.thickness: {across: 3} refines such parts"));
     print_report(r, json_);
     return 0;
 }
