@@ -267,6 +267,11 @@ void SizeField::add_thin_parts(const Domain& d) {
     const double floor_h = s_.thickness_min > 0 ? s_.thickness_min : 0.25 * h;
     const double tmax = across * h;
     const double g = 0.4 * h;
+    // Facing back: normals more than 150 degrees apart (parallel walls, a rod's far side, a
+    // wedge sharper than 30 degrees). On 53 random CSG scenes (mesher README) 120 degrees
+    // also refined blunter wedges to the floor and left 42 / 235 non-manifold edges /
+    // intersecting face pairs; 150 degrees 30 / 5; 160 degrees 28 / 45.
+    constexpr double kFacing = -0.8660;
     auto domain_gap = [&](const Vec3& x) { return -d.sdf(x); }; // < 0 outside the object
     auto domain_normal = [&](const Vec3& x) {
         const double e = 1e-7 * h;
@@ -300,12 +305,12 @@ void SizeField::add_thin_parts(const Domain& d) {
             // Through the body: where the inward ray leaves it, facing back.
             const auto in = first_crossing([&](const Vec3& y) { return shape.sdf(y); }, p, n * -1.0,
                                            1e-3 * h, tmax, 0.02 * h);
-            if (in && dot(shape.gradient(p - n * *in), n) < -0.5)
+            if (in && dot(shape.gradient(p - n * *in), n) < kFacing)
                 t = *in;
             // Across a gap: where the outward ray re-enters the object (not at an interface).
             if (domain_gap(p + n * (1e-3 * h)) < 0) {
                 const auto out = first_crossing(domain_gap, p, n, 1e-3 * h, tmax, 0.02 * h);
-                if (out && dot(domain_normal(p + n * *out), n) < -0.5)
+                if (out && dot(domain_normal(p + n * *out), n) < kFacing)
                     t = std::min(t, *out);
             }
             if (t < tmax)

@@ -308,7 +308,7 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
                        {});
     EXPECT_FALSE(SizeField(wedge, sz).refined());
     // The mesh: watertight on the surface, manifold, the exact volume (a box), and the quality.
-    // Measured with the CLI: 4699 tets, Q 0.856 / 0.692, min dihedral 28.4 degrees.
+    // Measured with the CLI: 4656 tets, Q 0.863 / 0.678, min dihedral 30.4 degrees.
     const MeshResult r = mesh_domain(d, sc.options);
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
     EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);

@@ -65,7 +65,7 @@ struct Sizing {
     /// point p of a surface sample (spacing 0.4 h) a ray is cast along the inward normal through
     /// the body, and one along the outward normal through the empty space; where it leaves the
     /// body (re-enters the object) at a distance t < thickness * h through a surface facing
-    /// back (normals more than 120 degrees apart, so a box's own edges do not count), the
+    /// back (normals more than 150 degrees apart, so a box's own edges do not count), the
     /// spacing is at most max(thickness_min, t / thickness), growing back at `thickness_rate`
     /// with the distance to p. thickness_min = 0: h / 4.
     double thickness = 0.0;
