@@ -622,11 +622,13 @@ RelaxStats relax_nodes(const Domain& d, NodeSet& nodes, const Sizing& sizing,
     }
     const double rmax = *std::max_element(r0.begin(), r0.end());
     // A pair interacts nearer than cutoff (r0_i + r0_j) / 2, so node i looks as far as
-    // cutoff (r0_i + rmax) / 2. With a size refined below h (curvature, thickness: down to h/20)
-    // the cells are smaller than that range (at least rmax / 4), so the fine nodes do not scan
-    // the coarse range's many fine neighbours (the thin-walled cup of the mesher README: relax
-    // 31 s -> 13 s); otherwise one cell of rmax, as before (the same sums in the same order).
-    const double cell_r0 = sf.refined() && !r0_per_node
+    // cutoff (r0_i + rmax) / 2. With a thickness-refined size (down to h/20) the cells are
+    // smaller than that range (at least rmax / 4), so the fine nodes do not scan the coarse
+    // range's many fine neighbours (the thin-walled cup of the mesher README: relax 31 s ->
+    // 13 s). Otherwise one cell of rmax, as before (the same sums in the same order): on the
+    // curvature-graded reactor (h/2 at the holes) the small cells saved 15 % of the relaxation
+    // and, by the changed order of the sums alone, took its Q min from 0.679 to 0.602.
+    const double cell_r0 = sf.thickness_refined() && !r0_per_node
                                ? std::max(*std::min_element(r0.begin(), r0.end()), 0.25 * rmax)
                                : rmax;
     std::vector<Vec3> v(n), f(n);

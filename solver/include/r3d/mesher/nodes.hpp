@@ -89,6 +89,7 @@ public:
     bool varies() const { return graded_ || refined(); }
     /// Finer than h somewhere (curvature or thickness).
     bool refined() const { return !curved_.empty() || !thin_.empty(); }
+    bool thickness_refined() const { return !thin_.empty(); }
     /// The thin-part samples (point, spacing there), for reports and tests.
     struct Thin {
         Vec3 p;
