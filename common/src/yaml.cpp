@@ -250,7 +250,7 @@ std::string Node::as_string() const {
 
 bool Node::as_bool() const {
     bool b = false;
-    if (node_.IsScalar() && is_quoted())
+    if (is_quoted())
         fail(fmt::format("expected true or false, got the quoted text {} (remove the quotes)",
                          kind()));
     if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, b))

@@ -100,8 +100,8 @@ std::size_t insert_nodes(const Domain& d, NodeSet& nodes, const Cells& c, double
                                      nodes.x[static_cast<std::size_t>(c.tets[4 * t + 2])],
                                      nodes.x[static_cast<std::size_t>(c.tets[4 * t + 3])], r);
         int b = 0;
-        // Curvature-refined sizes: judged by the local size (uniform and feature-graded sizes
-        // keep h, their smallest size, as before).
+        // Curvature- or thickness-refined sizes: judged by the local size (uniform and
+        // feature-graded sizes keep h, their smallest size, as before).
         const double hc = sf.refined() ? sf(cc) : h;
         if (r > insert_above * hc && d.sdf(cc) < 0 && d.boundary_distance(cc, b) > gap * hc)
             add.push_back(cc);
