@@ -716,6 +716,27 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
                 const auto& b = d.bodies()[static_cast<std::size_t>(d.body_at(y))];
                 return b.region == region && b.shape->sdf(y) < -1e-3 * h;
             };
+        // A boundary face is on the surface as check_mesh judges it (its centroid within
+        // max(0.1 h, kChordDepth * its longest edge) of the surface) and faces outward (its
+        // normal within 90 degrees of the distance's gradient at the centroid): on random CSG
+        // scenes the optimiser's moves had pulled faces across feature edges and folded them
+        // over (mesher README). Near a sharp edge the gradient can be the other surface's, so a
+        // face may face "in" from the start; the two defects are kept apart so that such a face
+        // is still held on the surface.
+        c.face_defects = [&d, h](const Vec3& a, const Vec3& b, const Vec3& p) {
+            const Vec3 m = (a + b + p) * (1.0 / 3.0);
+            const double emax = std::max({norm(b - a), norm(p - b), norm(a - p)});
+            const double s0 = d.sdf(m);
+            unsigned bits = 0;
+            if (!(std::abs(s0) < std::max(0.1 * h, kChordDepth * emax)))
+                bits |= NodeConstraints::kOffSurface;
+            const double e = 1e-4 * emax;
+            const Vec3 grad{d.sdf(m + Vec3{e, 0, 0}) - s0, d.sdf(m + Vec3{0, e, 0}) - s0,
+                            d.sdf(m + Vec3{0, 0, e}) - s0};
+            if (!(dot(cross(b - a, p - a), grad) > 0))
+                bits |= NodeConstraints::kFacingIn;
+            return bits;
+        };
         OptimiseOptions oo = opt.optimise;
         // Collapses lengthen edges (up to twice): in a graded mesh they would coarsen the fine
         // parts towards the coarse ones, so they are for uniform sizes only.

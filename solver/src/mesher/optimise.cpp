@@ -59,9 +59,11 @@ public:
         }
         for (std::int32_t v : t)
             node_tets[static_cast<std::size_t>(v)].push_back(id);
+        ++version;
         return id;
     }
     void remove(std::int32_t id) {
+        ++version;
         for (std::int32_t v : tets[static_cast<std::size_t>(id)]) {
             auto& l = node_tets[static_cast<std::size_t>(v)];
             l.erase(std::find(l.begin(), l.end(), id));
@@ -115,6 +117,7 @@ public:
     std::vector<std::uint8_t> alive;
     std::vector<double> q;
     std::vector<std::vector<std::int32_t>> node_tets;
+    std::uint64_t version = 0; ///< counts tet additions and removals
 
 private:
     std::vector<std::int32_t> free_;
@@ -122,11 +125,110 @@ private:
 
 class Optimiser {
 public:
+    using Face = std::array<std::int32_t, 3>;
+
     Optimiser(EditMesh& m, const NodeConstraints& c, const OptimiseOptions& o)
         : m_(m), c_(c), mobility_(c.mobility), boundary_flips_(o.boundary_flips),
           grad_below_(o.gradient_below), mean_above_(o.mean_above) {}
 
     void set_mean_above(double q) { mean_above_ = q; }
+
+    /// The defects (NodeConstraints::face_defects) of the boundary faces among `tets` (faces
+    /// only one of them has) that hold one of `nodes`, at the current positions: the number of
+    /// faces with each kind, {off the surface, facing in}; `off_` gets every such face's bits,
+    /// in the order of their sorted nodes. Zero without the hook.
+    std::array<int, 2> off_faces(const std::vector<Tet>& tets, const std::int32_t* nodes,
+                                 std::size_t nn) {
+        off_.clear();
+        if (!c_.face_defects)
+            return {0, 0};
+        collect_boundary_faces(tets, nodes, nn, bfaces_);
+        return judge(bfaces_);
+    }
+    /// A boundary face: its nodes and the fourth node of its tet.
+    struct BFace {
+        Face f;
+        std::int32_t apex;
+    };
+    /// The boundary faces among `tets` that hold one of `nodes`, in the order of their sorted
+    /// nodes.
+    void collect_boundary_faces(const std::vector<Tet>& tets, const std::int32_t* nodes,
+                                std::size_t nn, std::vector<BFace>& out) {
+        out.clear();
+        faces_.clear();
+        for (const Tet& tt : tets)
+            for (std::size_t k = 0; k < 4; ++k) {
+                Face f{};
+                std::size_t n = 0;
+                bool held = false;
+                for (std::size_t j = 0; j < 4; ++j)
+                    if (j != k) {
+                        f[n++] = tt[j];
+                        held = held || std::find(nodes, nodes + nn, tt[j]) != nodes + nn;
+                    }
+                if (!held)
+                    continue;
+                Face key = f;
+                std::sort(key.begin(), key.end());
+                faces_.push_back({key, f, tt[k]});
+            }
+        std::sort(faces_.begin(), faces_.end(),
+                  [](const FaceUse& a, const FaceUse& b) { return a.key < b.key; });
+        for (std::size_t i = 0; i < faces_.size();) {
+            std::size_t j = i + 1;
+            while (j < faces_.size() && faces_[j].key == faces_[i].key)
+                ++j;
+            if (j == i + 1)
+                out.push_back({faces_[i].face, faces_[i].apex});
+            i = j;
+        }
+    }
+    /// The hook's verdicts on `faces` at the current positions, into off_, and the number of
+    /// faces with each defect.
+    std::array<int, 2> judge(const std::vector<BFace>& faces) {
+        const auto X = [&](std::int32_t v) { return m_.x[static_cast<std::size_t>(v)]; };
+        off_.clear();
+        std::array<int, 2> bad{0, 0};
+        for (const BFace& bf : faces) {
+            Face f = bf.f;
+            // Outward: away from the tet's fourth node.
+            if (dot(cross(X(f[1]) - X(f[0]), X(f[2]) - X(f[0])), X(bf.apex) - X(f[0])) > 0)
+                std::swap(f[1], f[2]);
+            off_.push_back(c_.face_defects(X(f[0]), X(f[1]), X(f[2])));
+            bad[0] += (off_.back() & NodeConstraints::kOffSurface) != 0;
+            bad[1] += (off_.back() & NodeConstraints::kFacingIn) != 0;
+        }
+        return bad;
+    }
+    /// After a move of nodes (same tets): has a boundary face a defect at the new positions
+    /// (`off_` now) that it had not at the old ones (`before`, off_ then)?
+    bool pulls_off(const std::vector<unsigned>& before) const {
+        for (std::size_t i = 0; i < off_.size(); ++i)
+            if ((off_[i] & ~before[i]) != 0)
+                return true;
+        return false;
+    }
+    /// No more faces with either defect than before.
+    static bool no_more(const std::array<int, 2>& after, const std::array<int, 2>& before) {
+        return after[0] <= before[0] && after[1] <= before[1];
+    }
+    /// off_faces over the tets of node v's ball (its boundary faces kept while the mesh's
+    /// topology stays).
+    std::array<int, 2> off_faces_ball(std::size_t v) {
+        off_.clear();
+        if (!c_.face_defects)
+            return {0, 0};
+        if (ball_faces_.node != v || ball_faces_.version != m_.version) {
+            scratch_.clear();
+            for (std::int32_t t : m_.node_tets[v])
+                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            const auto vi = static_cast<std::int32_t>(v);
+            collect_boundary_faces(scratch_, &vi, 1, ball_faces_.faces);
+            ball_faces_.node = v;
+            ball_faces_.version = m_.version;
+        }
+        return judge(ball_faces_.faces);
+    }
 
     /// May node vi go to y? Constrained nodes stay on their entity (the caller projects);
     /// free ones ask the admissibility hook with the region of their ball.
@@ -175,7 +277,21 @@ public:
         cand_ = new_q_;
         if (ok && mob == NodeMobility::free && c_.admissible)
             ok = c_.admissible(id, m_.region[static_cast<std::size_t>(star_[0])], y);
-        if (!ok || !lex_better(cand_, old_q_)) {
+        ok = ok && lex_better(cand_, old_q_);
+        if (ok && c_.face_defects && mob == NodeMobility::constrained) {
+            // A boundary edge: its halves' faces against the old ones, no more of them off the
+            // surface (the star's hull faces, holding a or b, are in both counts). Not judged by
+            // facing: the halves of a face keep its normal but, by a sharp edge, not always
+            // its verdict (the gradient there can be the other surface's), and Q min fell
+            // from 0.55 to 0.36 on a lens of a sphere and a cylinder with that test.
+            scratch_.clear();
+            for (std::int32_t t : star_)
+                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            const std::array<std::int32_t, 3> abv{a, b, v};
+            const auto before = off_faces(scratch_, abv.data(), 2);
+            ok = off_faces(made, abv.data(), 3)[0] <= before[0];
+        }
+        if (!ok) {
             m_.x.pop_back();
             return false;
         }
@@ -298,7 +414,28 @@ public:
             m_.x[ai] = xa;
             return false;
         }
-        const bool ok = collapse_topology(a, b, free_b);
+        bool ok = collapse_topology(a, b, free_b);
+        if (ok && c_.face_defects && (!free_b || mobility_[ai] == NodeMobility::constrained)) {
+            // The boundary faces around a after the collapse against those around a and b
+            // before: no more of them off the surface.
+            scratch_ = made_;
+            for (std::int32_t t : keep_a_)
+                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            const auto after = off_faces(scratch_, &a, 1);
+            const Vec3 y = m_.x[ai];
+            m_.x[ai] = xa;
+            union_.assign(ball_a.begin(), ball_a.end());
+            union_.insert(union_.end(), ball_b.begin(), ball_b.end());
+            std::sort(union_.begin(), union_.end());
+            union_.erase(std::unique(union_.begin(), union_.end()), union_.end());
+            scratch_.clear();
+            for (std::int32_t t : union_)
+                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            const std::array<std::int32_t, 2> ab{a, b};
+            const auto before = off_faces(scratch_, ab.data(), 2);
+            m_.x[ai] = y;
+            ok = no_more(after, before);
+        }
         if (!ok) {
             m_.x[ai] = xa;
             return false;
@@ -320,7 +457,6 @@ public:
         const auto& ball_a = m_.node_tets[static_cast<std::size_t>(a)];
         // Faces holding a or b before (all their tets are in the two balls) and a after.
         static constexpr int kF[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-        using Face = std::array<std::int32_t, 3>;
         std::map<Face, std::pair<int, Face>> before, after;
         const auto count = [&](const Tet& tt, std::int32_t u, std::int32_t w, auto& into) {
             for (const auto& f : kF) {
@@ -546,6 +682,24 @@ public:
             old_min = std::min(old_min, m_.q[static_cast<std::size_t>(t)]);
         if (new_min <= old_min + 1e-12)
             return false;
+        if (c_.face_defects && parts == 1 && !plans_[0].closed) {
+            // A boundary edge: the new boundary faces (r_0, r_m, a), (r_0, r_m, b) against the
+            // old (a, b, r_0), (a, b, r_m), no more of them off the surface (the star's hull
+            // faces are in both counts).
+            const std::array<std::int32_t, 2> ab{a, b};
+            scratch_.clear();
+            for (std::int32_t t : star_)
+                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            const auto before = off_faces(scratch_, ab.data(), 2);
+            scratch_.clear();
+            const Plan& pl = plans_[0];
+            for (const auto& t : pl.tris) {
+                scratch_.push_back({pl.ring[t[0]], pl.ring[t[1]], pl.ring[t[2]], b});
+                scratch_.push_back({pl.ring[t[1]], pl.ring[t[0]], pl.ring[t[2]], a});
+            }
+            if (!no_more(off_faces(scratch_, ab.data(), 2), before))
+                return false;
+        }
         for (std::int32_t t : std::vector<std::int32_t>(star_))
             m_.remove(t);
         for (int p = 0; p < parts; ++p) {
@@ -831,9 +985,33 @@ public:
             bool better = ok && lex_better(cand_, cur);
             for (std::size_t k = 0; k < nn && better; ++k)
                 better = admissible(nodes[k], m_.x[nodes[k]]);
+            if (better && c_.face_defects) {
+                std::array<std::int32_t, 4> held{};
+                std::size_t nh = 0;
+                for (std::size_t k = 0; k < nn; ++k)
+                    if (mobility_[nodes[k]] == NodeMobility::constrained)
+                        held[nh++] = static_cast<std::int32_t>(nodes[k]);
+                if (nh > 0) {
+                    scratch_.clear();
+                    for (std::int32_t u : union_)
+                        scratch_.push_back(m_.tets[static_cast<std::size_t>(u)]);
+                    std::array<Vec3, 4> y{};
+                    for (std::size_t k = 0; k < nn; ++k) {
+                        y[k] = m_.x[nodes[k]];
+                        m_.x[nodes[k]] = x0[k];
+                    }
+                    off_faces(scratch_, held.data(), nh);
+                    off_before_ = off_;
+                    for (std::size_t k = 0; k < nn; ++k)
+                        m_.x[nodes[k]] = y[k];
+                    off_faces(scratch_, held.data(), nh);
+                    better = !pulls_off(off_before_);
+                }
+            }
             if (better) {
                 for (std::size_t i = 0; i < union_.size(); ++i)
                     m_.q[static_cast<std::size_t>(union_[i])] = new_q_[i];
+                last_.node = kNoNode; // the cached verdicts may hold these nodes
                 return true;
             }
             for (std::size_t k = 0; k < nn; ++k)
@@ -875,6 +1053,26 @@ public:
         }
         if (better && !admissible(vi, y))
             better = false;
+        if (better && c_.face_defects && mobility_[vi] == NodeMobility::constrained) {
+            // No boundary face of the ball may leave the surface (across a feature, or folded).
+            // The verdicts at x0 are those of this node's last accepted move when nothing has
+            // changed since (smoothing and its ascent steps move one node several times).
+            if (last_.node == vi && last_.version == m_.version && last_.x.x == x0.x &&
+                last_.x.y == x0.y && last_.x.z == x0.z) {
+                off_before_ = last_.off;
+            } else {
+                m_.x[vi] = x0;
+                off_faces_ball(vi);
+                off_before_ = off_;
+                m_.x[vi] = y;
+            }
+            off_faces_ball(vi);
+            better = !pulls_off(off_before_);
+            if (better)
+                last_ = {vi, m_.version, y, off_};
+        } else if (better) {
+            last_.node = kNoNode; // another node moved: the cached verdicts may hold it
+        }
         if (better) {
             for (std::size_t i = 0; i < ball.size(); ++i)
                 m_.q[static_cast<std::size_t>(ball[i])] = new_q_[i];
@@ -896,6 +1094,26 @@ private:
     Plan plans_[2];
     std::vector<double> old_q_, new_q_, cand_;
     std::vector<Tet> made_;
+    struct FaceUse {
+        Face key, face;
+        std::int32_t apex;
+    };
+    std::vector<FaceUse> faces_;
+    std::vector<unsigned> off_, off_before_;
+    static constexpr std::size_t kNoNode = static_cast<std::size_t>(-1);
+    std::vector<BFace> bfaces_;
+    struct BallFaces {
+        std::size_t node = kNoNode;
+        std::uint64_t version = 0;
+        std::vector<BFace> faces;
+    } ball_faces_; ///< the boundary faces of one node's ball
+    struct Verdicts {
+        std::size_t node = kNoNode;
+        std::uint64_t version = 0;
+        Vec3 x;
+        std::vector<unsigned> off;
+    } last_; ///< the face verdicts of the last accepted move of a constrained node
+    std::vector<Tet> scratch_;
     std::vector<std::int32_t> keep_a_;
     std::vector<double> keep_q_;
     std::vector<std::int32_t> union_;

@@ -321,6 +321,36 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
     EXPECT_GT(q.q_mean, 0.83);
 }
 
+TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
+    // Two sharp features where the optimiser's moves had spoilt a clean boundary (the
+    // unoptimised meshes have no defect): a 33-degree knife edge (2 faces pulled across it, off
+    // the surface) and the rim of a sphere-cylinder lens (the boundary folded: 9 pairs of faces
+    // intersecting each other). Measured with the CLI after the test was added: knife 15 379
+    // tets, Q 0.918 / 0.702; lens 1755 tets, 0.800 / 0.553 (0.788 / 0.557 with the fold).
+    for (const char* name : {"knife_edge", "lens"}) {
+        SCOPED_TRACE(name);
+        const MeshScene sc =
+            load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));
+        const double h = sc.options.size;
+        const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+        MeshOptions raw = sc.options;
+        raw.optimise_enabled = false;
+        const MeshResult r0 = mesh_domain(d, raw);
+        EXPECT_EQ(r0.stats.boundary_faces_off_surface, 0u);
+        EXPECT_EQ(r0.stats.boundary_self_intersections, 0u);
+        const MeshResult r = mesh_domain(d, sc.options);
+        EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+        EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
+        EXPECT_EQ(r.stats.boundary_self_intersections, 0u);
+        const QualityReport q = quality_report(r.grid);
+        EXPECT_EQ(q.inverted, 0u);
+        // The optimiser did its work (unoptimised: Q min 0.036 and 0.004, mean 0.901 and 0.760).
+        EXPECT_GT(q.q_min, 0.5);
+        EXPECT_LT(quality_report(r0.grid).q_min, 0.1);
+        EXPECT_GT(q.q_mean, quality_report(r0.grid).q_mean + 0.01);
+    }
+}
+
 TEST(Mesher, EmptyCsgResultIsRefusedByName) {
     const auto nothing =
         make_difference(make_box({0, 0, 0}, {1, 1, 1}), {make_box({-1, -1, -1}, {2, 2, 2})});

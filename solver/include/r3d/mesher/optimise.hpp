@@ -18,7 +18,9 @@
 //     either; constrained nodes are projected back onto their surface or curve; fixed nodes stay.
 // Tets of different regions are never mixed, so interfaces stay conforming; boundary faces are
 // flipped only where its two faces are nearly coplanar (a boundary edge's open ring is closed by
-// the new edge), so the boundary stays on the surface and feature edges stay.
+// the new edge), so the boundary stays on the surface and feature edges stay. Where the caller
+// can judge boundary faces against the true surface (NodeConstraints::face_defects), no move,
+// collapse, split or boundary edge removal may add a face that is off it or folded over.
 #include "r3d/mesher/tet_grid.hpp"
 
 #include <cstdint>
@@ -49,6 +51,14 @@ struct NodeConstraints {
     /// that the mesher's interior nodes stay inside their body and no tet comes to span an
     /// interface. Empty: anywhere.
     std::function<bool(std::size_t i, std::int32_t region, const Vec3& y)> admissible;
+    /// Optional: the defects of a boundary face with corners a, b, c (outward normal by the
+    /// right-hand rule) against the object's surface, as bits: kOffSurface (pulled across a
+    /// feature edge, off the surface), kFacingIn (folded over); 0: none. When set, no change of
+    /// the boundary adds a defect: a move of constrained nodes (smoothing, joint ascent) none to
+    /// any face of their balls, a collapse or a boundary edge's split or removal none to the
+    /// count of either kind among the faces it replaces. Empty: no test.
+    std::function<unsigned(const Vec3& a, const Vec3& b, const Vec3& c)> face_defects;
+    static constexpr unsigned kOffSurface = 1, kFacingIn = 2;
 };
 
 struct OptimiseOptions {
