@@ -19,6 +19,18 @@ using namespace r3d::geometry;
 using r3d::testing::Close;
 using r3d::testing::source_path;
 
+namespace {
+
+/// check_mesh found no face off the surface, no boundary edge of more than two boundary faces
+/// and no two boundary faces intersecting each other.
+void expect_clean_boundary(const MeshStats& st) {
+    EXPECT_EQ(st.boundary_faces_off_surface, 0u);
+    EXPECT_EQ(st.boundary_edges_nonmanifold, 0u);
+    EXPECT_EQ(st.boundary_self_intersections, 0u);
+}
+
+} // namespace
+
 TEST(Mesher, CylinderIsWatertightGoodAndHasItsVolume) {
     const Domain d({{"bar", 1, make_cylinder({0, 0, 0}, {0, 0, 2}, 0.5)}},
                    {.probe = 0.075, .step = 0.015});
@@ -310,9 +322,7 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
     // The mesh: watertight on the surface, manifold, the exact volume (a box), and the quality.
     // Measured with the CLI: 4656 tets, Q 0.863 / 0.678, min dihedral 30.4 degrees.
     const MeshResult r = mesh_domain(d, sc.options);
-    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
-    EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
-    EXPECT_EQ(r.stats.boundary_self_intersections, 0u);
+    expect_clean_boundary(r.stats);
     const QualityReport q = quality_report(r.grid);
     EXPECT_EQ(q.inverted, 0u);
     EXPECT_TRUE(Close(q.volume, 0.6 * 0.6 * 0.06, {.rel = 1e-9}));
@@ -336,12 +346,9 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
         MeshOptions raw = sc.options;
         raw.optimise_enabled = false;
         const MeshResult r0 = mesh_domain(d, raw);
-        EXPECT_EQ(r0.stats.boundary_faces_off_surface, 0u);
-        EXPECT_EQ(r0.stats.boundary_self_intersections, 0u);
+        expect_clean_boundary(r0.stats);
         const MeshResult r = mesh_domain(d, sc.options);
-        EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
-        EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
-        EXPECT_EQ(r.stats.boundary_self_intersections, 0u);
+        expect_clean_boundary(r.stats);
         const QualityReport q = quality_report(r.grid);
         EXPECT_EQ(q.inverted, 0u);
         // The optimiser did its work (unoptimised: Q min 0.036 and 0.004, mean 0.901 and 0.760).
