@@ -718,11 +718,12 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
             };
         // A boundary face is on the surface as check_mesh judges it (its centroid within
         // max(0.1 h, kChordDepth * its longest edge) of the surface) and faces outward (its
-        // normal within 90 degrees of the distance's gradient at the centroid): on random CSG
+        // normal within 90 degrees of the distance's gradient at the centroid, or at a point out
+        // along the normal): on random CSG
         // scenes the optimiser's moves had pulled faces across feature edges and folded them
-        // over (mesher README). Near a sharp edge the gradient can be the other surface's, so a
-        // face may face "in" from the start; the two defects are kept apart so that such a face
-        // is still held on the surface.
+        // over (mesher README). Near a sharp edge the gradient can still be the other surface's,
+        // so a face may face "in" from the start; the two defects are kept apart so that such a
+        // face is still held on the surface.
         c.face_defects = [&d, h](const Vec3& a, const Vec3& b, const Vec3& p) {
             const Vec3 m = (a + b + p) * (1.0 / 3.0);
             const double emax = std::max({norm(b - a), norm(p - b), norm(a - p)});
@@ -733,8 +734,19 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
             const double e = 1e-4 * emax;
             const Vec3 grad{d.sdf(m + Vec3{e, 0, 0}) - s0, d.sdf(m + Vec3{0, e, 0}) - s0,
                             d.sdf(m + Vec3{0, 0, e}) - s0};
-            if (!(dot(cross(b - a, p - a), grad) > 0))
-                bits |= NodeConstraints::kFacingIn;
+            const Vec3 n = cross(b - a, p - a);
+            if (!(dot(n, grad) > 0)) {
+                // Confirmed at a point 0.3 of the longest edge out along the face's normal
+                // (inside the body when the face is folded over): by a sharp edge the
+                // centroid's gradient can be the other surface's. On the random scenes this
+                // halved the loss of Q min (mean -0.0016 -> -0.0009), same defects.
+                const Vec3 q = m + n * (0.3 * emax / norm(n));
+                const double sq = d.sdf(q);
+                const Vec3 gq{d.sdf(q + Vec3{e, 0, 0}) - sq, d.sdf(q + Vec3{0, e, 0}) - sq,
+                              d.sdf(q + Vec3{0, 0, e}) - sq};
+                if (!(dot(n, gq) > 0))
+                    bits |= NodeConstraints::kFacingIn;
+            }
             return bits;
         };
         OptimiseOptions oo = opt.optimise;

@@ -336,7 +336,7 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
     // unoptimised meshes have no defect): a 33-degree knife edge (2 faces pulled across it, off
     // the surface) and the rim of a sphere-cylinder lens (the boundary folded: 9 pairs of faces
     // intersecting each other). Measured with the CLI after the test was added: knife 15 379
-    // tets, Q 0.918 / 0.702; lens 1755 tets, 0.800 / 0.553 (0.788 / 0.557 with the fold).
+    // tets, Q 0.918 / 0.702; lens 1756 tets, 0.800 / 0.529 (0.788 / 0.557 with the fold).
     for (const char* name : {"knife_edge", "lens"}) {
         SCOPED_TRACE(name);
         const MeshScene sc =
