@@ -719,11 +719,10 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         // A boundary face is on the surface as check_mesh judges it (its centroid within
         // max(0.1 h, kChordDepth * its longest edge) of the surface) and faces outward (its
         // normal within 90 degrees of the distance's gradient at the centroid, or at a point out
-        // along the normal): on random CSG
-        // scenes the optimiser's moves had pulled faces across feature edges and folded them
-        // over (mesher README). Near a sharp edge the gradient can still be the other surface's,
-        // so a face may face "in" from the start; the two defects are kept apart so that such a
-        // face is still held on the surface.
+        // along the normal): on random CSG scenes the optimiser's moves had pulled faces across
+        // feature edges and folded them over (mesher README). Near a sharp edge both gradients
+        // can still be the other surface's, so a face may face "in" from the start; the two
+        // defects are kept apart so that such a face is still held on the surface.
         c.face_defects = [&d, h](const Vec3& a, const Vec3& b, const Vec3& p) {
             const Vec3 m = (a + b + p) * (1.0 / 3.0);
             const double emax = std::max({norm(b - a), norm(p - b), norm(a - p)});

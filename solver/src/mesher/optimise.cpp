@@ -417,7 +417,7 @@ public:
         bool ok = collapse_topology(a, b, free_b);
         if (ok && c_.face_defects && (!free_b || mobility_[ai] == NodeMobility::constrained)) {
             // The boundary faces around a after the collapse against those around a and b
-            // before: no more of them off the surface.
+            // before: no more with either defect.
             scratch_ = made_;
             for (std::int32_t t : keep_a_)
                 scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
@@ -684,8 +684,8 @@ public:
             return false;
         if (c_.face_defects && parts == 1 && !plans_[0].closed) {
             // A boundary edge: the new boundary faces (r_0, r_m, a), (r_0, r_m, b) against the
-            // old (a, b, r_0), (a, b, r_m), no more of them off the surface (the star's hull
-            // faces are in both counts).
+            // old (a, b, r_0), (a, b, r_m), no more with either defect (the star's hull faces
+            // are in both counts).
             const std::array<std::int32_t, 2> ab{a, b};
             scratch_.clear();
             for (std::int32_t t : star_)

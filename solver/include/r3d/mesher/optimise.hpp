@@ -55,8 +55,9 @@ struct NodeConstraints {
     /// right-hand rule) against the object's surface, as bits: kOffSurface (pulled across a
     /// feature edge, off the surface), kFacingIn (folded over); 0: none. When set, no change of
     /// the boundary adds a defect: a move of constrained nodes (smoothing, joint ascent) none to
-    /// any face of their balls, a collapse or a boundary edge's split or removal none to the
-    /// count of either kind among the faces it replaces. Empty: no test.
+    /// any face of their balls, a collapse or a boundary edge's removal none to the count of
+    /// either kind among the faces it replaces, a boundary edge's split none to the count of
+    /// faces off the surface. Empty: no test.
     std::function<unsigned(const Vec3& a, const Vec3& b, const Vec3& c)> face_defects;
     static constexpr unsigned kOffSurface = 1, kFacingIn = 2;
 };
