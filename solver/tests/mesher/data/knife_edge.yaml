@@ -1,5 +1,5 @@
 # A cylinder cut by a plane leaning 33 degrees from its axis: along the cut the edge's wedge
-# runs from 33 degrees (x = 0.5) to 147 (x = -0.5). Before the optimiser's boundary-face test
+# runs from 147 degrees (x = 0.5) to 33 (x = -0.5). Before the optimiser's boundary-face test
 # (mesher README, "Boundary faces the optimiser keeps on the surface") its moves left two faces
 # across the edge at x = 0, off the surface; the unoptimised mesh has none.
 mesh:
