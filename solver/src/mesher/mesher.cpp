@@ -189,13 +189,21 @@ constexpr double kChordDepth = 0.2;
 
 using FaceKey = std::array<std::int32_t, 3>;
 
-double longest_edge(const TetGrid& g, const std::array<std::int32_t, 3>& f) {
-    double e = 0;
-    for (int q = 0; q < 3; ++q)
-        e = std::max(
-            e, norm(g.node(static_cast<std::size_t>(f[static_cast<std::size_t>(q)])) -
-                    g.node(static_cast<std::size_t>(f[static_cast<std::size_t>((q + 1) % 3)]))));
-    return e;
+/// How a face with corners a, b, c sits on the object's surface: its centroid, longest edge,
+/// the distance at the centroid, and whether that is within max(tol, kChordDepth * the longest
+/// edge) (check_mesh's test, also the peeling's and the optimiser's).
+struct FaceFit {
+    Vec3 centroid;
+    double emax, sdf;
+    bool on;
+};
+FaceFit face_fit(const Domain& d, const Vec3& a, const Vec3& b, const Vec3& c, double tol) {
+    FaceFit f;
+    f.centroid = (a + b + c) * (1.0 / 3.0);
+    f.emax = std::max({norm(b - a), norm(c - b), norm(a - c)});
+    f.sdf = d.sdf(f.centroid);
+    f.on = std::abs(f.sdf) < std::max(tol, kChordDepth * f.emax);
+    return f;
 }
 struct FaceKeyHash {
     std::size_t operator()(const FaceKey& k) const {
@@ -289,16 +297,10 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
             for (int f = 0; f < 4 && exposed_ok; ++f) {
                 if (count[sorted_face(tt, f)] == 1)
                     continue;
-                const Vec3 m = (nodes.x[static_cast<std::size_t>(tt[kFace[f][0]])] +
-                                nodes.x[static_cast<std::size_t>(tt[kFace[f][1]])] +
-                                nodes.x[static_cast<std::size_t>(tt[kFace[f][2]])]) *
-                               (1.0 / 3.0);
-                const std::int32_t fk[3] = {tt[kFace[f][0]], tt[kFace[f][1]], tt[kFace[f][2]]};
-                double emax = 0;
-                for (int q = 0; q < 3; ++q)
-                    emax = std::max(emax, norm(nodes.x[static_cast<std::size_t>(fk[q])] -
-                                               nodes.x[static_cast<std::size_t>(fk[(q + 1) % 3])]));
-                exposed_ok = std::abs(d.sdf(m)) < std::max(0.1 * h, kChordDepth * emax);
+                const auto X = [&](int k) {
+                    return nodes.x[static_cast<std::size_t>(tt[kFace[f][k]])];
+                };
+                exposed_ok = face_fit(d, X(0), X(1), X(2), 0.1 * h).on;
             }
             if (exposed_ok) {
                 keep[t] = 0;
@@ -430,16 +432,15 @@ void check_mesh(const Domain& d, const TetGrid& g, const std::vector<NodeKind>& 
         bool on = true;
         for (std::int32_t v : k)
             on = on && kind[static_cast<std::size_t>(v)] != NodeKind::interior;
-        const Vec3 m =
-            (g.node(static_cast<std::size_t>(k[0])) + g.node(static_cast<std::size_t>(k[1])) +
-             g.node(static_cast<std::size_t>(k[2]))) *
-            (1.0 / 3.0);
+        const FaceFit fit = face_fit(d, g.node(static_cast<std::size_t>(k[0])),
+                                     g.node(static_cast<std::size_t>(k[1])),
+                                     g.node(static_cast<std::size_t>(k[2])), tol);
         const bool nodes_on = on;
-        on = on && std::abs(d.sdf(m)) < std::max(tol, kChordDepth * longest_edge(g, k));
+        on = on && fit.on;
         if (!on && st.boundary_faces_off_surface < 10)
             log::debug("boundary face off the surface: centroid ({:.4f}, {:.4f}, {:.4f}), sdf "
                        "{:.3g} m, longest edge {:.3g} m, {}",
-                       m.x, m.y, m.z, d.sdf(m), longest_edge(g, k),
+                       fit.centroid.x, fit.centroid.y, fit.centroid.z, fit.sdf, fit.emax,
                        nodes_on ? "all nodes on the boundary" : "an interior node");
         st.boundary_faces_off_surface += !on;
     }
@@ -724,26 +725,22 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         // can still be the other surface's, so a face may face "in" from the start; the two
         // defects are kept apart so that such a face is still held on the surface.
         c.face_defects = [&d, h](const Vec3& a, const Vec3& b, const Vec3& p) {
-            const Vec3 m = (a + b + p) * (1.0 / 3.0);
-            const double emax = std::max({norm(b - a), norm(p - b), norm(a - p)});
-            const double s0 = d.sdf(m);
-            unsigned bits = 0;
-            if (!(std::abs(s0) < std::max(0.1 * h, kChordDepth * emax)))
-                bits |= NodeConstraints::kOffSurface;
-            const double e = 1e-4 * emax;
-            const Vec3 grad{d.sdf(m + Vec3{e, 0, 0}) - s0, d.sdf(m + Vec3{0, e, 0}) - s0,
-                            d.sdf(m + Vec3{0, 0, e}) - s0};
+            const FaceFit fit = face_fit(d, a, b, p, 0.1 * h);
+            unsigned bits = fit.on ? 0u : NodeConstraints::kOffSurface;
+            // One-sided differences of the distance, whose value at x is sx.
+            const double e = 1e-4 * fit.emax;
+            const auto gradient = [&d, e](const Vec3& x, double sx) {
+                return Vec3{d.sdf(x + Vec3{e, 0, 0}) - sx, d.sdf(x + Vec3{0, e, 0}) - sx,
+                            d.sdf(x + Vec3{0, 0, e}) - sx};
+            };
             const Vec3 n = cross(b - a, p - a);
-            if (!(dot(n, grad) > 0)) {
+            if (!(dot(n, gradient(fit.centroid, fit.sdf)) > 0)) {
                 // Confirmed at a point 0.3 of the longest edge out along the face's normal
                 // (inside the body when the face is folded over): by a sharp edge the
                 // centroid's gradient can be the other surface's. On the random scenes this
                 // halved the loss of Q min (mean -0.0016 -> -0.0009), same defects.
-                const Vec3 q = m + n * (0.3 * emax / norm(n));
-                const double sq = d.sdf(q);
-                const Vec3 gq{d.sdf(q + Vec3{e, 0, 0}) - sq, d.sdf(q + Vec3{0, e, 0}) - sq,
-                              d.sdf(q + Vec3{0, 0, e}) - sq};
-                if (!(dot(n, gq) > 0))
+                const Vec3 q = fit.centroid + n * (0.3 * fit.emax / norm(n));
+                if (!(dot(n, gradient(q, d.sdf(q))) > 0))
                     bits |= NodeConstraints::kFacingIn;
             }
             return bits;

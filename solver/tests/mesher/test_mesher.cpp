@@ -349,12 +349,12 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
         expect_clean_boundary(r0.stats);
         const MeshResult r = mesh_domain(d, sc.options);
         expect_clean_boundary(r.stats);
-        const QualityReport q = quality_report(r.grid);
+        const QualityReport q = quality_report(r.grid), q0 = quality_report(r0.grid);
         EXPECT_EQ(q.inverted, 0u);
         // The optimiser did its work (unoptimised: Q min 0.036 and 0.004, mean 0.901 and 0.760).
         EXPECT_GT(q.q_min, 0.5);
-        EXPECT_LT(quality_report(r0.grid).q_min, 0.1);
-        EXPECT_GT(q.q_mean, quality_report(r0.grid).q_mean + 0.01);
+        EXPECT_LT(q0.q_min, 0.1);
+        EXPECT_GT(q.q_mean, q0.q_mean + 0.01);
     }
 }
 
