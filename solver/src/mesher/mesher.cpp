@@ -331,6 +331,165 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
     return peeled_total;
 }
 
+/// The boundary defects of a set of cells (check_mesh's counts, before there is a grid): the
+/// boundary edges of more than two boundary faces, and the boundary faces off the surface.
+/// Only faces of two or more constrained nodes are counted: both tets of such a face have as
+/// many, so the count is exact for them, and the other tets need no hashing (on the 500k
+/// cylinder about 0.05 s, against 0.9 s for every face). A boundary face of two or three
+/// interior nodes could only be a face of the Delaunay triangulation's hull (cells with an
+/// interior node are all kept); check_mesh still reports it.
+struct CellDefects {
+    std::vector<std::array<std::int32_t, 2>> edges;
+    std::vector<FaceKey> faces;
+    std::size_t size() const { return edges.size() + faces.size(); }
+};
+CellDefects cell_defects(const Domain& d, const NodeSet& nodes,
+                         const std::vector<std::int32_t>& tets, double tol) {
+    const auto constrained = [&](std::int32_t v) {
+        return nodes.kind[static_cast<std::size_t>(v)] != NodeKind::interior;
+    };
+    std::unordered_map<FaceKey, int, FaceKeyHash> count;
+    const std::size_t nt = tets.size() / 4;
+    for (std::size_t t = 0; t < nt; ++t) {
+        const std::int32_t* tt = &tets[4 * t];
+        if (constrained(tt[0]) + constrained(tt[1]) + constrained(tt[2]) + constrained(tt[3]) < 2)
+            continue;
+        for (int f = 0; f < 4; ++f) {
+            const FaceKey k = sorted_face(tt, f);
+            if (constrained(k[0]) + constrained(k[1]) + constrained(k[2]) >= 2)
+                ++count[k];
+        }
+    }
+    CellDefects df;
+    std::unordered_map<std::int64_t, int> edge_faces;
+    for (const auto& [k, n] : count) {
+        if (n != 1)
+            continue;
+        count_face_edges(edge_faces, k, 1);
+        bool on = true;
+        for (std::int32_t v : k)
+            on = on && nodes.kind[static_cast<std::size_t>(v)] != NodeKind::interior;
+        const auto X = [&](int q) { return nodes.x[static_cast<std::size_t>(k[q])]; };
+        if (!on || !face_fit(d, X(0), X(1), X(2), tol).on)
+            df.faces.push_back(k);
+    }
+    for (const auto& [e, n] : edge_faces)
+        if (n > 2)
+            df.edges.push_back(
+                {static_cast<std::int32_t>(e >> 32), static_cast<std::int32_t>(e & 0xFFFFFFFFu)});
+    std::sort(df.edges.begin(), df.edges.end());
+    std::sort(df.faces.begin(), df.faces.end());
+    return df;
+}
+
+/// Repairs the boundary defects that the Delaunay stage leaves where the surface triangulation
+/// is not a subset of the nodes' Delaunay triangulation: at concave edges where two primitives
+/// join, a cell kept for its interior node can reach across the outside wedge (a boundary edge
+/// of four faces, or a face off the surface), and on parts about one size across a face can
+/// cut through. Each round takes the cells' defects (cell_defects) and, for each, either drops
+/// the interior nodes of the cells holding it, or, when it has none (or dropping did not
+/// reduce the count), adds a node on the surface (on the curve, for an edge of two nodes of
+/// one feature curve) where the defect's edge midpoint or face centroid projects; then
+/// re-triangulates and peels. A round is kept only when the count falls; at most max_rounds.
+/// Nothing runs on a defect-free triangulation. Returns the rounds kept.
+int repair_boundary(const Domain& d, NodeSet& nodes, Cells& cells, MeshStats& st, double peel_below,
+                    double h, int max_rounds) {
+    if (max_rounds <= 0)
+        return 0;
+    const double tol = 0.1 * h;
+    CellDefects df = cell_defects(d, nodes, cells.tets, tol);
+    const auto has = [](const std::int32_t* tt, std::int32_t v) {
+        return tt[0] == v || tt[1] == v || tt[2] == v || tt[3] == v;
+    };
+    const auto attempt = [&](bool drop) {
+        std::vector<std::uint8_t> keep(nodes.size(), 1);
+        const auto X = [&](std::int32_t v) { return nodes.x[static_cast<std::size_t>(v)]; };
+        // Marks the interior nodes of the cells holding all of `v`; false if there are none.
+        const auto drop_interior = [&](std::initializer_list<std::int32_t> v) {
+            bool any = false;
+            for (std::size_t t = 0; drop && t < cells.tets.size() / 4; ++t) {
+                const std::int32_t* tt = &cells.tets[4 * t];
+                if (!std::all_of(v.begin(), v.end(), [&](std::int32_t u) { return has(tt, u); }))
+                    continue;
+                for (int k = 0; k < 4; ++k)
+                    if (nodes.kind[static_cast<std::size_t>(tt[k])] == NodeKind::interior) {
+                        keep[static_cast<std::size_t>(tt[k])] = 0;
+                        any = true;
+                    }
+            }
+            return any;
+        };
+        struct Add {
+            Vec3 x;
+            NodeKind kind;
+            std::int32_t entity;
+        };
+        std::vector<Add> add;
+        const auto add_on_surface = [&](const Vec3& p) {
+            int b = 0;
+            d.boundary_distance(p, b);
+            add.push_back({d.project_to_surface(p, b), NodeKind::surface, b});
+        };
+        for (const auto& e : df.edges) {
+            if (drop_interior({e[0], e[1]}))
+                continue;
+            const auto u = static_cast<std::size_t>(e[0]), w = static_cast<std::size_t>(e[1]);
+            Vec3 m = 0.5 * (X(e[0]) + X(e[1]));
+            if (nodes.kind[u] == NodeKind::curve && nodes.kind[w] == NodeKind::curve &&
+                nodes.entity[u] == nodes.entity[w] && d.project_to_curve(m, nodes.entity[u]))
+                add.push_back({m, NodeKind::curve, nodes.entity[u]});
+            else
+                add_on_surface(m);
+        }
+        for (const auto& k : df.faces)
+            if (!drop_interior({k[0], k[1], k[2]}))
+                add_on_surface((X(k[0]) + X(k[1]) + X(k[2])) * (1.0 / 3.0));
+        const auto dropped = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 0));
+        nodes.compact(keep);
+        // A new node next to a boundary node (within 0.2 h) would make a sliver: not added.
+        std::size_t added = 0;
+        for (const Add& a : add) {
+            bool close = false;
+            for (std::size_t i = 0; i < nodes.size() && !close; ++i)
+                close =
+                    nodes.kind[i] != NodeKind::interior && norm2(nodes.x[i] - a.x) < 0.04 * h * h;
+            if (!close) {
+                nodes.add(a.x, a.kind, a.entity);
+                ++added;
+            }
+        }
+        if (dropped + added == 0)
+            return df;
+        cells = inside_cells(d, nodes, st);
+        peel_slivers(d, nodes, cells.tets, peel_below, h);
+        CellDefects after = cell_defects(d, nodes, cells.tets, tol);
+        log::debug("boundary repair: {} interior nodes dropped, {} boundary nodes added: {} + {} "
+                   "defects -> {} + {} (edges of > 2 faces + faces off the surface)",
+                   dropped, added, df.edges.size(), df.faces.size(), after.edges.size(),
+                   after.faces.size());
+        return after;
+    };
+    int kept = 0;
+    for (int round = 0; round < max_rounds && df.size() > 0; ++round) {
+        const NodeSet saved = nodes;
+        const Cells saved_cells = cells;
+        CellDefects next = attempt(true);
+        if (next.size() >= df.size()) {
+            nodes = saved;
+            cells = saved_cells;
+            next = attempt(false);
+        }
+        if (next.size() >= df.size()) {
+            nodes = saved;
+            cells = saved_cells;
+            break;
+        }
+        df = std::move(next);
+        ++kept;
+    }
+    return kept;
+}
+
 /// One optimal-Delaunay-triangulation (ODT) smoothing step (opt-in,
 /// `mesh.advanced.odt_iterations`; Chen & Xu's ODT as in Alliez et al. 2005, "Variational
 /// tetrahedral meshing"): every interior node goes to the volume-weighted mean of the
@@ -596,6 +755,10 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
 
     t0 = std::chrono::steady_clock::now();
     st.peeled = peel_slivers(d, nodes, cells.tets, opt.peel_below, h);
+    st.repair_rounds = repair_boundary(d, nodes, cells, st, opt.peel_below, h, opt.repair_rounds);
+    if (st.repair_rounds > 0)
+        log::info("mesh: the Delaunay stage's boundary defects repaired in {} round(s) (-v: how)",
+                  st.repair_rounds);
     // Drop nodes no tet uses (possible after peeling) and label regions.
     TetGrid& g = res.grid;
     {

@@ -519,7 +519,16 @@ public:
                 bn.push_back(k);
         }
         std::sort(bo.begin(), bo.end());
-        return bo == bn; // bn is sorted (map order); bo must not repeat either
+        if (bo != bn) // bn is sorted (map order); bo must not repeat either
+            return false;
+        // Every boundary face through an edge (a, w) holds a, so is in bn: no such edge may end
+        // up on more than two (b's boundary fan and a's meeting along an edge both had).
+        std::map<std::int32_t, int> edge_faces;
+        for (const Face& f : bn)
+            for (std::int32_t w : f)
+                if (w != a && ++edge_faces[w] > 2)
+                    return false;
+        return true;
     }
     std::size_t collapsed() const { return collapsed_; }
 

@@ -45,11 +45,11 @@ MeshScene load_mesh_scene(const std::string& path) {
             root.sequence("bodies")[i].fail("duplicate body name '" + sc.bodies[i].name + "'");
     if (const auto a = m.optional("advanced")) {
         // Tuning of the dynamic method (defaults in nodes.hpp); all ratios are to the size h.
-        a->expect_keys({"lattice_ratio", "surface_spacing", "surface_gap", "r0_ratio", "free_depth",
-                        "interior_gap", "peel_below", "insert_above", "gradient_below",
-                        "smooth_below", "mean_above", "flip_below", "collapse_below",
-                        "polish_mean_above", "odt_iterations", "odt_surface", "shell_rings",
-                        "shell_depth", "shell_axial"});
+        a->expect_keys({"lattice_ratio",  "surface_spacing",   "surface_gap",    "r0_ratio",
+                        "free_depth",     "interior_gap",      "peel_below",     "insert_above",
+                        "gradient_below", "smooth_below",      "mean_above",     "flip_below",
+                        "collapse_below", "polish_mean_above", "odt_iterations", "odt_surface",
+                        "shell_rings",    "shell_depth",       "shell_axial",    "repair_rounds"});
         const auto pos = yaml::Range::positive();
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
         o.place.surface_spacing = a->number_or("surface_spacing", o.place.surface_spacing, pos);
@@ -73,6 +73,8 @@ MeshScene load_mesh_scene(const std::string& path) {
             a->number_or("collapse_below", o.optimise.collapse_below, yaml::Range::closed(0, 1));
         o.odt_iterations =
             static_cast<int>(a->integer_or("odt_iterations", 0, yaml::Range::closed(0, 100)));
+        o.repair_rounds = static_cast<int>(
+            a->integer_or("repair_rounds", o.repair_rounds, yaml::Range::closed(0, 100)));
         o.odt_surface = a->boolean_or("odt_surface", o.odt_surface);
         // The structured cylinder shell: ring and plane spacings / (a / sqrt(2)), node counts.
         const auto spacing = yaml::Range::closed(0.25, 4.0);

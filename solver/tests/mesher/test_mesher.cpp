@@ -332,12 +332,14 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
 }
 
 TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
-    // Two sharp features where the optimiser's moves had spoilt a clean boundary (the
+    // Three sharp features where the optimiser's moves had spoilt a clean boundary (the
     // unoptimised meshes have no defect): a 33-degree knife edge (2 faces pulled across it, off
-    // the surface) and the rim of a sphere-cylinder lens (the boundary folded: 9 pairs of faces
-    // intersecting each other). Measured with the CLI after the test was added: knife 15 379
-    // tets, Q 0.918 / 0.702; lens 1756 tets, 0.800 / 0.529 (0.788 / 0.557 with the fold).
-    for (const char* name : {"knife_edge", "lens"}) {
+    // the surface), the rim of a sphere-cylinder lens (the boundary folded: 9 pairs of faces
+    // intersecting each other) and the concave rim of a sphere's bite out of a cylinder (2
+    // boundary edges of four faces, made by collapses). Measured with the CLI after the test was
+    // added: knife 15 379 tets, Q 0.918 / 0.702; lens 1756 tets, 0.800 / 0.529 (0.788 / 0.557
+    // with the fold); bite 9283 tets, 0.899 / 0.568 (0.899 / 0.609 with the two edges).
+    for (const char* name : {"knife_edge", "lens", "cylinder_minus_sphere"}) {
         SCOPED_TRACE(name);
         const MeshScene sc =
             load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));
@@ -355,6 +357,38 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
         EXPECT_GT(q.q_min, 0.5);
         EXPECT_LT(q0.q_min, 0.1);
         EXPECT_GT(q.q_mean, q0.q_mean + 0.01);
+    }
+}
+
+TEST(Mesher, BoundaryRepairRemovesTheDelaunayStagesDefects) {
+    // Two unions whose Delaunay stage leaves defects where the primitives join (repair off,
+    // unoptimised; measured with the CLI): two cones 2 boundary edges of four faces and 1 face
+    // off the surface, repaired by dropping interior nodes; a cone and a thin box 1 and 1, which
+    // need added boundary nodes. Repaired and optimised: 4101 tets, Q 0.884 / 0.572, and 2690
+    // tets, 0.877 / 0.706.
+    for (const char* name : {"two_cones", "cone_and_fin"}) {
+        SCOPED_TRACE(name);
+        const MeshScene sc =
+            load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));
+        const double h = sc.options.size;
+        const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+        MeshOptions raw = sc.options;
+        raw.optimise_enabled = false;
+        MeshOptions off = raw;
+        off.repair_rounds = 0;
+        const MeshStats s_off = mesh_domain(d, off).stats;
+        EXPECT_EQ(s_off.repair_rounds, 0);
+        EXPECT_GE(s_off.boundary_edges_nonmanifold, 1u);
+        EXPECT_GE(s_off.boundary_faces_off_surface, 1u);
+        const MeshResult r0 = mesh_domain(d, raw);
+        EXPECT_GE(r0.stats.repair_rounds, 1);
+        expect_clean_boundary(r0.stats);
+        const MeshResult r = mesh_domain(d, sc.options);
+        expect_clean_boundary(r.stats);
+        const QualityReport q = quality_report(r.grid);
+        EXPECT_EQ(q.inverted, 0u);
+        EXPECT_GT(q.q_min, 0.5);
+        EXPECT_GT(q.q_mean, 0.86);
     }
 }
 

@@ -36,6 +36,9 @@ struct MeshOptions {
     bool optimise_enabled = true;
     double peel_below = 0.25;   ///< peel boundary tets with all nodes on the surface below this Q
     double insert_above = 1.25; ///< insert a node in cells whose circumradius exceeds this h
+    /// At most this many rounds of the boundary repair after the Delaunay stage (edges of more
+    /// than two boundary faces, faces off the surface; see mesher.cpp repair_boundary). 0: off.
+    int repair_rounds = 4;
     /// Opt-in: this many ODT smoothing steps after the first relaxation and triangulation, each
     /// followed by a re-triangulation (interior nodes to the volume-weighted mean of their cells'
     /// circumcentres; with `odt_surface` surface nodes too, projected back). 0: off.
@@ -57,6 +60,7 @@ struct MeshStats {
     std::size_t boundary_self_intersections = 0; ///< pairs of boundary faces that intersect
     std::size_t interface_crossings = 0;         ///< tets with nodes strictly inside two bodies
     std::size_t interface_nodes = 0;             ///< Steiner nodes added to conform interfaces
+    int repair_rounds = 0; ///< rounds of the Delaunay stage's boundary repair that were kept
     OptimiseStats optimise;
     double t_place = 0, t_relax = 0, t_delaunay = 0, t_cleanup = 0, t_optimise = 0,
            t_total = 0; ///< s
