@@ -809,6 +809,9 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
                                                               : NodeMobility::constrained;
         std::vector<NodeKind>& kind = res.kind;
         std::vector<std::int32_t>& entity = nodes.entity;
+        c.curve.resize(g.num_nodes());
+        for (std::size_t i = 0; i < g.num_nodes(); ++i)
+            c.curve[i] = kind[i] == NodeKind::curve ? entity[i] : -1;
         // A split node lives on the entity its edge shares: interior if either end is interior,
         // the surface of a surface end, the curve of two nodes of one curve (or a corner and a
         // curve node); an edge joining two corners or two different curves is not split.

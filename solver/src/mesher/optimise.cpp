@@ -128,7 +128,7 @@ public:
     using Face = std::array<std::int32_t, 3>;
 
     Optimiser(EditMesh& m, const NodeConstraints& c, const OptimiseOptions& o)
-        : m_(m), c_(c), mobility_(c.mobility), boundary_flips_(o.boundary_flips),
+        : m_(m), c_(c), mobility_(c.mobility), curve_(c.curve), boundary_flips_(o.boundary_flips),
           grad_below_(o.gradient_below), mean_above_(o.mean_above) {}
 
     void set_mean_above(double q) { mean_above_ = q; }
@@ -230,6 +230,29 @@ public:
         return judge(ball_faces_.faces);
     }
 
+    /// Would curve node vi, moved from x0 to y, pass a node of its curve among its neighbours'
+    /// neighbours (NodeConstraints::curve)? Such a node lies ahead of x0 along the move and no
+    /// farther from x0 than y is.
+    bool passes_curve_node(std::size_t vi, const Vec3& x0, const Vec3& y) const {
+        if (curve_.empty() || curve_[vi] < 0)
+            return false;
+        const Vec3 d = y - x0;
+        const double dd = dot(d, d);
+        for (std::int32_t t : m_.node_tets[vi])
+            for (std::int32_t w : m_.tets[static_cast<std::size_t>(t)])
+                for (std::int32_t t2 : m_.node_tets[static_cast<std::size_t>(w)])
+                    for (std::int32_t u : m_.tets[static_cast<std::size_t>(t2)]) {
+                        const auto ui = static_cast<std::size_t>(u);
+                        if (ui == vi || curve_[ui] != curve_[vi])
+                            continue;
+                        const Vec3 r = m_.x[ui] - x0;
+                        const double s = dot(r, d);
+                        if (s > 0 && dot(r, r) <= dd)
+                            return true;
+                    }
+        return false;
+    }
+
     /// May node vi go to y? Constrained nodes stay on their entity (the caller projects);
     /// free ones ask the admissibility hook with the region of their ball.
     bool admissible(std::size_t vi, const Vec3& y) const {
@@ -297,6 +320,12 @@ public:
         }
         m_.node_tets.emplace_back();
         mobility_.push_back(mob);
+        if (!curve_.empty())
+            curve_.push_back(mob == NodeMobility::constrained &&
+                                     curve_[static_cast<std::size_t>(a)] ==
+                                         curve_[static_cast<std::size_t>(b)]
+                                 ? curve_[static_cast<std::size_t>(a)]
+                                 : -1);
         std::vector<std::int32_t> regions;
         for (std::int32_t t : star_)
             regions.push_back(m_.region[static_cast<std::size_t>(t)]);
@@ -993,7 +1022,8 @@ public:
             std::vector<double> cur = old_q_;
             bool better = ok && lex_better(cand_, cur);
             for (std::size_t k = 0; k < nn && better; ++k)
-                better = admissible(nodes[k], m_.x[nodes[k]]);
+                better = admissible(nodes[k], m_.x[nodes[k]]) &&
+                         !passes_curve_node(nodes[k], x0[k], m_.x[nodes[k]]);
             if (better && c_.face_defects) {
                 std::array<std::int32_t, 4> held{};
                 std::size_t nh = 0;
@@ -1060,7 +1090,7 @@ public:
             }
             better = sn > so + 1e-12;
         }
-        if (better && !admissible(vi, y))
+        if (better && (!admissible(vi, y) || passes_curve_node(vi, x0, y)))
             better = false;
         if (better && c_.face_defects && mobility_[vi] == NodeMobility::constrained) {
             // No boundary face of the ball may leave the surface (across a feature, or folded).
@@ -1095,6 +1125,7 @@ private:
     EditMesh& m_;
     const NodeConstraints& c_;
     std::vector<NodeMobility> mobility_; ///< c_.mobility, plus the nodes edge splits add
+    std::vector<std::int32_t> curve_;    ///< c_.curve, likewise
     bool boundary_flips_;
     double grad_below_;
     double mean_above_;

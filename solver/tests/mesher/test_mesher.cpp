@@ -332,14 +332,16 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
 }
 
 TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
-    // Three sharp features where the optimiser's moves had spoilt a clean boundary (the
+    // Four sharp features where the optimiser's moves had spoilt a clean boundary (the
     // unoptimised meshes have no defect): a 33-degree knife edge (2 faces pulled across it, off
     // the surface), the rim of a sphere-cylinder lens (the boundary folded: 9 pairs of faces
-    // intersecting each other) and the concave rim of a sphere's bite out of a cylinder (2
-    // boundary edges of four faces, made by collapses). Measured with the CLI after the test was
-    // added: knife 15 379 tets, Q 0.918 / 0.702; lens 1756 tets, 0.800 / 0.529 (0.788 / 0.557
-    // with the fold); bite 9283 tets, 0.899 / 0.568 (0.899 / 0.609 with the two edges).
-    for (const char* name : {"knife_edge", "lens", "cylinder_minus_sphere"}) {
+    // intersecting each other), the concave rim of a sphere's bite out of a cylinder (2
+    // boundary edges of four faces, made by collapses) and the 33-degree rim of a thin box cut
+    // by a sphere (21 pairs: rim nodes slid past each other). Measured with the CLI after the
+    // test was added: knife 15 379 tets, Q 0.918 / 0.702; lens 1756 tets, 0.800 / 0.529 (0.788
+    // / 0.557 with the fold); bite 9283 tets, 0.899 / 0.568 (0.899 / 0.609 with the two edges);
+    // thin knife 4816 tets, 0.861 / 0.553 (4913, 0.862 / 0.552 with the 21 pairs).
+    for (const char* name : {"knife_edge", "lens", "cylinder_minus_sphere", "thin_knife"}) {
         SCOPED_TRACE(name);
         const MeshScene sc =
             load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));

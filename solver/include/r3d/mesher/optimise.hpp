@@ -60,6 +60,12 @@ struct NodeConstraints {
     /// faces off the surface. Empty: no test.
     std::function<unsigned(const Vec3& a, const Vec3& b, const Vec3& c)> face_defects;
     static constexpr unsigned kOffSurface = 1, kFacingIn = 2;
+    /// Optional (empty: no test): the feature curve of each node, -1 for nodes on none. A move
+    /// of a curve node (smoothing, joint ascent) may not carry it past a node of the same curve
+    /// among its neighbours' neighbours: where the triangulation lacks the curve's edge between
+    /// two of its nodes, no tet inverts when one slides past the other, and the boundary folds.
+    /// Split nodes between two nodes of one curve are taken to be on it.
+    std::vector<std::int32_t> curve;
 };
 
 struct OptimiseOptions {
