@@ -29,6 +29,16 @@ void expect_clean_boundary(const MeshStats& st) {
     EXPECT_EQ(st.boundary_self_intersections, 0u);
 }
 
+/// The scene solver/tests/mesher/data/NAME.yaml.
+MeshScene data_scene(const std::string& name) {
+    return load_mesh_scene(source_path("solver/tests/mesher/data/" + name + ".yaml"));
+}
+
+/// A scene's domain, its features probed at h / 2 in steps of h / 10 (as the CLI does).
+Domain scene_domain(const MeshScene& sc) {
+    return Domain(sc.bodies, {.probe = 0.5 * sc.options.size, .step = 0.1 * sc.options.size});
+}
+
 } // namespace
 
 TEST(Mesher, CylinderIsWatertightGoodAndHasItsVolume) {
@@ -55,7 +65,7 @@ TEST(Mesher, ARodTwoTetsAcrossHasAManifoldBoundary) {
     // cell between them removed as outside; the optimiser then moved the lone all-surface tet
     // of one fan over the other (Q min 0.639, and mesh improve refused the mesh as its input).
     // Measured now: 0 such edges, 8002 tets, Q 0.890 / 0.750.
-    const MeshScene sc = load_mesh_scene(source_path("solver/tests/mesher/data/thin_rod.yaml"));
+    const MeshScene sc = data_scene("thin_rod");
     const double h = sc.options.size;
     const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
     const MeshResult r = mesh_domain(d, sc.options);
@@ -278,7 +288,7 @@ TEST(Mesher, CurvatureSizingRefinesTheHoleAndKeepsItsVolume) {
 TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
     // tests/mesher/data/thin_plate.yaml: a 0.6 x 0.6 m plate 0.06 m thick at h = 0.1 with
     // `thickness: {across: 2}`; uniform, the size is refused (more than half the thickness).
-    const MeshScene sc = load_mesh_scene(source_path("solver/tests/mesher/data/thin_plate.yaml"));
+    const MeshScene sc = data_scene("thin_plate");
     const double h = sc.options.size;
     const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
     const Sizing& sz = sc.options.place.sizing;
@@ -343,10 +353,8 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
     // thin knife 4816 tets, 0.861 / 0.553 (4913, 0.862 / 0.552 with the 21 pairs).
     for (const char* name : {"knife_edge", "lens", "cylinder_minus_sphere", "thin_knife"}) {
         SCOPED_TRACE(name);
-        const MeshScene sc =
-            load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));
-        const double h = sc.options.size;
-        const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+        const MeshScene sc = data_scene(name);
+        const Domain d = scene_domain(sc);
         MeshOptions raw = sc.options;
         raw.optimise_enabled = false;
         const MeshResult r0 = mesh_domain(d, raw);
@@ -355,7 +363,8 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
         expect_clean_boundary(r.stats);
         const QualityReport q = quality_report(r.grid), q0 = quality_report(r0.grid);
         EXPECT_EQ(q.inverted, 0u);
-        // The optimiser did its work (unoptimised: Q min 0.036 and 0.004, mean 0.901 and 0.760).
+        // The optimiser did its work (unoptimised: Q min 0.036, 0.004, 0.034, 0.015, mean 0.901,
+        // 0.760, 0.883, 0.830).
         EXPECT_GT(q.q_min, 0.5);
         EXPECT_LT(q0.q_min, 0.1);
         EXPECT_GT(q.q_mean, q0.q_mean + 0.01);
@@ -370,10 +379,8 @@ TEST(Mesher, BoundaryRepairRemovesTheDelaunayStagesDefects) {
     // tets, 0.877 / 0.706.
     for (const char* name : {"two_cones", "cone_and_fin"}) {
         SCOPED_TRACE(name);
-        const MeshScene sc =
-            load_mesh_scene(source_path(std::string("solver/tests/mesher/data/") + name + ".yaml"));
-        const double h = sc.options.size;
-        const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+        const MeshScene sc = data_scene(name);
+        const Domain d = scene_domain(sc);
         MeshOptions raw = sc.options;
         raw.optimise_enabled = false;
         MeshOptions off = raw;
