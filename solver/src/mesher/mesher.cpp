@@ -401,6 +401,9 @@ int repair_boundary(const Domain& d, NodeSet& nodes, Cells& cells, MeshStats& st
     const auto has = [](const std::int32_t* tt, std::int32_t v) {
         return tt[0] == v || tt[1] == v || tt[2] == v || tt[3] == v;
     };
+    // One try; `dropped_any` tells whether it dropped a node (if not, a try without dropping
+    // would do the same).
+    bool dropped_any = false;
     const auto attempt = [&](bool drop) {
         std::vector<std::uint8_t> keep(nodes.size(), 1);
         const auto X = [&](std::int32_t v) { return nodes.x[static_cast<std::size_t>(v)]; };
@@ -445,6 +448,7 @@ int repair_boundary(const Domain& d, NodeSet& nodes, Cells& cells, MeshStats& st
             if (!drop_interior({k[0], k[1], k[2]}))
                 add_on_surface((X(k[0]) + X(k[1]) + X(k[2])) * (1.0 / 3.0));
         const auto dropped = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 0));
+        dropped_any = dropped > 0;
         nodes.compact(keep);
         // A new node next to a boundary node (within 0.2 h) would make a sliver: not added.
         std::size_t added = 0;
@@ -474,7 +478,7 @@ int repair_boundary(const Domain& d, NodeSet& nodes, Cells& cells, MeshStats& st
         const NodeSet saved = nodes;
         const Cells saved_cells = cells;
         CellDefects next = attempt(true);
-        if (next.size() >= df.size()) {
+        if (next.size() >= df.size() && dropped_any) {
             nodes = saved;
             cells = saved_cells;
             next = attempt(false);
