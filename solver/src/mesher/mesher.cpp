@@ -205,6 +205,25 @@ FaceFit face_fit(const Domain& d, const Vec3& a, const Vec3& b, const Vec3& c, d
     f.on = std::abs(f.sdf) < std::max(tol, kChordDepth * f.emax);
     return f;
 }
+/// Does face (a, b, c) of fit `f`, its normal (b - a) x (c - a) taken as its outward one, face
+/// into the object (folded over): its normal more than 90 degrees from the distance's gradient
+/// at the centroid, and at a point 0.3 of its longest edge out along the normal (inside the body
+/// when the face is folded over)? By a sharp edge the centroid's gradient can be the other
+/// surface's; on the random scenes the second point halved the optimiser's loss of Q min (mean
+/// -0.0016 -> -0.0009), same defects.
+bool faces_in(const Domain& d, const Vec3& a, const Vec3& b, const Vec3& c, const FaceFit& f) {
+    // One-sided differences of the distance, whose value at x is sx.
+    const double e = 1e-4 * f.emax;
+    const auto gradient = [&d, e](const Vec3& x, double sx) {
+        return Vec3{d.sdf(x + Vec3{e, 0, 0}) - sx, d.sdf(x + Vec3{0, e, 0}) - sx,
+                    d.sdf(x + Vec3{0, 0, e}) - sx};
+    };
+    const Vec3 n = cross(b - a, c - a);
+    if (dot(n, gradient(f.centroid, f.sdf)) > 0)
+        return false;
+    const Vec3 q = f.centroid + n * (0.3 * f.emax / norm(n));
+    return !(dot(n, gradient(q, d.sdf(q))) > 0);
+}
 struct FaceKeyHash {
     std::size_t operator()(const FaceKey& k) const {
         return (static_cast<std::size_t>(k[0]) * 73856093u) ^
@@ -273,6 +292,32 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
                 return true;
         return false;
     };
+    // An open face of tt, of three surface nodes (none on a feature, where the distance's
+    // gradient can be the other surface's), faces in: tt lies between it and the surface, over
+    // a pocket that peeling opened under it (on a rod 1.5 h in radius, a tet of four surface
+    // nodes peeled from under a flat one; the optimiser then folded the pocket's roof over the
+    // surface). Such a tet goes too.
+    const auto faces_in_open = [&](const std::int32_t* tt) {
+        for (int f = 0; f < 4; ++f) {
+            if (count[sorted_face(tt, f)] != 1)
+                continue;
+            bool smooth = true;
+            for (int k = 0; k < 3; ++k)
+                smooth = smooth &&
+                         nodes.kind[static_cast<std::size_t>(tt[kFace[f][k]])] == NodeKind::surface;
+            if (!smooth)
+                continue;
+            Vec3 p0 = nodes.x[static_cast<std::size_t>(tt[kFace[f][0]])],
+                 p1 = nodes.x[static_cast<std::size_t>(tt[kFace[f][1]])],
+                 p2 = nodes.x[static_cast<std::size_t>(tt[kFace[f][2]])];
+            // Outward for tt: away from its corner off the face.
+            if (dot(cross(p1 - p0, p2 - p0), nodes.x[static_cast<std::size_t>(tt[f])] - p0) > 0)
+                std::swap(p1, p2);
+            if (faces_in(d, p0, p1, p2, face_fit(d, p0, p1, p2, 0.1 * h)))
+                return true;
+        }
+        return false;
+    };
     std::vector<std::uint8_t> keep(nt, 1);
     std::size_t peeled_total = 0;
     for (int round = 0; round < 10; ++round) {
@@ -290,7 +335,7 @@ std::size_t peel_slivers(const Domain& d, const NodeSet& nodes, std::vector<std:
                        b = nodes.x[static_cast<std::size_t>(tt[1])],
                        c = nodes.x[static_cast<std::size_t>(tt[2])],
                        e = nodes.x[static_cast<std::size_t>(tt[3])];
-            if (radius_ratio(a, b, c, e) >= peel_below && !lone_fan(tt))
+            if (radius_ratio(a, b, c, e) >= peel_below && !lone_fan(tt) && !faces_in_open(tt))
                 continue;
             // The faces it would expose must lie on the surface.
             bool exposed_ok = true;
@@ -897,22 +942,8 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         c.face_defects = [&d, h](const Vec3& a, const Vec3& b, const Vec3& p) {
             const FaceFit fit = face_fit(d, a, b, p, 0.1 * h);
             unsigned bits = fit.on ? 0u : NodeConstraints::kOffSurface;
-            // One-sided differences of the distance, whose value at x is sx.
-            const double e = 1e-4 * fit.emax;
-            const auto gradient = [&d, e](const Vec3& x, double sx) {
-                return Vec3{d.sdf(x + Vec3{e, 0, 0}) - sx, d.sdf(x + Vec3{0, e, 0}) - sx,
-                            d.sdf(x + Vec3{0, 0, e}) - sx};
-            };
-            const Vec3 n = cross(b - a, p - a);
-            if (!(dot(n, gradient(fit.centroid, fit.sdf)) > 0)) {
-                // Confirmed at a point 0.3 of the longest edge out along the face's normal
-                // (inside the body when the face is folded over): by a sharp edge the
-                // centroid's gradient can be the other surface's. On the random scenes this
-                // halved the loss of Q min (mean -0.0016 -> -0.0009), same defects.
-                const Vec3 q = fit.centroid + n * (0.3 * fit.emax / norm(n));
-                if (!(dot(n, gradient(q, d.sdf(q))) > 0))
-                    bits |= NodeConstraints::kFacingIn;
-            }
+            if (faces_in(d, a, b, p, fit))
+                bits |= NodeConstraints::kFacingIn;
             return bits;
         };
         OptimiseOptions oo = opt.optimise;

@@ -371,6 +371,51 @@ TEST(Mesher, OptimiserKeepsBoundaryFacesOnTheSurface) {
     }
 }
 
+TEST(Mesher, PeelingOpensNoPocketUnderAFlatTet) {
+    // tests/mesher/data/rod_pocket.yaml: a rod r = 0.0351 m, 1.5 h. Peeling had removed a tet
+    // of four lateral nodes from under a flat one, which left a pocket whose roof faced in (the
+    // unoptimised mesh had 1 such face and no defect check_mesh counts); the optimiser then
+    // folded the roof over the surface: 5 pairs of boundary faces intersecting, Q min 0.632.
+    // Measured now with the CLI: 1337 tets, Q 0.858 / 0.750.
+    const MeshScene sc = data_scene("rod_pocket");
+    const Domain d = scene_domain(sc);
+    const Vec3 a{0.2810, 0.8538, 0.6023}, b{0.4089, 0.2705, 0.6193}; // the scene's rod
+    const double radius = 0.0351;
+    const Vec3 axis = normalized(b - a);
+    // Lateral boundary faces (all three nodes on the rod's side) whose outward normal points
+    // towards the axis.
+    const auto facing_in = [&](const TetGrid& g) {
+        const auto bf = boundary_faces(g);
+        int in = 0, lateral = 0;
+        for (std::size_t f = 0; f + 2 < bf.size(); f += 3) {
+            Vec3 p[3];
+            bool side = true;
+            for (int k = 0; k < 3; ++k) {
+                p[k] = g.node(static_cast<std::size_t>(bf[f + static_cast<std::size_t>(k)]));
+                const Vec3 r = p[k] - a - dot(p[k] - a, axis) * axis;
+                side = side && std::abs(norm(r) - radius) < 1e-6;
+            }
+            if (!side)
+                continue;
+            ++lateral;
+            const Vec3 c = (p[0] + p[1] + p[2]) * (1.0 / 3.0);
+            const Vec3 radial = c - a - dot(c - a, axis) * axis;
+            in += dot(cross(p[1] - p[0], p[2] - p[0]), radial) < 0;
+        }
+        EXPECT_GT(lateral, 300);
+        return in;
+    };
+    MeshOptions raw = sc.options;
+    raw.optimise_enabled = false;
+    EXPECT_EQ(facing_in(mesh_domain(d, raw).grid), 0);
+    const MeshResult r = mesh_domain(d, sc.options);
+    expect_clean_boundary(r.stats);
+    EXPECT_EQ(facing_in(r.grid), 0);
+    const QualityReport q = quality_report(r.grid);
+    EXPECT_EQ(q.inverted, 0u);
+    EXPECT_GT(q.q_min, 0.7);
+}
+
 TEST(Mesher, BoundaryRepairRemovesTheDelaunayStagesDefects) {
     // Two unions whose Delaunay stage leaves defects where the primitives join (repair off,
     // unoptimised; measured with the CLI): two cones 2 boundary edges of four faces and 1 face
