@@ -212,6 +212,12 @@ public:
     static bool no_more(const std::array<int, 2>& after, const std::array<int, 2>& before) {
         return after[0] <= before[0] && after[1] <= before[1];
     }
+    /// The tets with ids `ids`, copied into scratch_.
+    void copy_tets(const std::vector<std::int32_t>& ids) {
+        scratch_.clear();
+        for (std::int32_t t : ids)
+            scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+    }
     /// off_faces over the tets of node v's ball (its boundary faces kept while the mesh's
     /// topology stays).
     std::array<int, 2> off_faces_ball(std::size_t v) {
@@ -219,9 +225,7 @@ public:
         if (!c_.face_defects)
             return {0, 0};
         if (ball_faces_.node != v || ball_faces_.version != m_.version) {
-            scratch_.clear();
-            for (std::int32_t t : m_.node_tets[v])
-                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            copy_tets(m_.node_tets[v]);
             const auto vi = static_cast<std::int32_t>(v);
             collect_boundary_faces(scratch_, &vi, 1, ball_faces_.faces);
             ball_faces_.node = v;
@@ -307,9 +311,7 @@ public:
             // facing: the halves of a face keep its normal but, by a sharp edge, not always
             // its verdict (the gradient there can be the other surface's), and Q min fell
             // from 0.55 to 0.36 on a lens of a sphere and a cylinder with that test.
-            scratch_.clear();
-            for (std::int32_t t : star_)
-                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            copy_tets(star_);
             const std::array<std::int32_t, 3> abv{a, b, v};
             const auto before = off_faces(scratch_, abv.data(), 2);
             ok = off_faces(made, abv.data(), 3)[0] <= before[0];
@@ -457,9 +459,7 @@ public:
             union_.insert(union_.end(), ball_b.begin(), ball_b.end());
             std::sort(union_.begin(), union_.end());
             union_.erase(std::unique(union_.begin(), union_.end()), union_.end());
-            scratch_.clear();
-            for (std::int32_t t : union_)
-                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            copy_tets(union_);
             const std::array<std::int32_t, 2> ab{a, b};
             const auto before = off_faces(scratch_, ab.data(), 2);
             m_.x[ai] = y;
@@ -725,9 +725,7 @@ public:
             // old (a, b, r_0), (a, b, r_m), no more with either defect (the star's hull faces
             // are in both counts).
             const std::array<std::int32_t, 2> ab{a, b};
-            scratch_.clear();
-            for (std::int32_t t : star_)
-                scratch_.push_back(m_.tets[static_cast<std::size_t>(t)]);
+            copy_tets(star_);
             const auto before = off_faces(scratch_, ab.data(), 2);
             scratch_.clear();
             const Plan& pl = plans_[0];
@@ -1031,9 +1029,7 @@ public:
                     if (mobility_[nodes[k]] == NodeMobility::constrained)
                         held[nh++] = static_cast<std::int32_t>(nodes[k]);
                 if (nh > 0) {
-                    scratch_.clear();
-                    for (std::int32_t u : union_)
-                        scratch_.push_back(m_.tets[static_cast<std::size_t>(u)]);
+                    copy_tets(union_);
                     std::array<Vec3, 4> y{};
                     for (std::size_t k = 0; k < nn; ++k) {
                         y[k] = m_.x[nodes[k]];
