@@ -66,8 +66,7 @@ TEST(Mesher, ARodTwoTetsAcrossHasAManifoldBoundary) {
     // of one fan over the other (Q min 0.639, and mesh improve refused the mesh as its input).
     // Measured now: 0 such edges, 8002 tets, Q 0.890 / 0.750.
     const MeshScene sc = data_scene("thin_rod");
-    const double h = sc.options.size;
-    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const Domain d = scene_domain(sc);
     const MeshResult r = mesh_domain(d, sc.options);
     EXPECT_EQ(r.stats.boundary_edges_nonmanifold, 0u);
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
@@ -125,8 +124,7 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
     // The gain is the scene's seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684),
     // +0.0048 (default smoothing), which is why ODT is opt-in (mesher README).
     MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
-    const double h = sc.options.size;
-    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const Domain d = scene_domain(sc);
     const QualityReport off = quality_report(mesh_domain(d, sc.options).grid);
     sc.options.odt_iterations = 5;
     sc.options.odt_surface = true;
@@ -151,8 +149,7 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
                     {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
     const QualityReport off = quality_report(mesh_domain(db, base.options).grid);
     const MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k_shell.yaml"));
-    const double h = sc.options.size;
-    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const Domain d = scene_domain(sc);
     const MeshResult r = mesh_domain(d, sc.options);
     const QualityReport on = quality_report(r.grid);
     EXPECT_GT(on.tets, 4500u);
@@ -290,7 +287,7 @@ TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
     // `thickness: {across: 2}`; uniform, the size is refused (more than half the thickness).
     const MeshScene sc = data_scene("thin_plate");
     const double h = sc.options.size;
-    const Domain d(sc.bodies, {.probe = 0.5 * h, .step = 0.1 * h});
+    const Domain d = scene_domain(sc);
     const Sizing& sz = sc.options.place.sizing;
     EXPECT_EQ(sz.thickness, 2.0);
     EXPECT_EQ(sz.thickness_min, 0.25 * h); // the default floor
