@@ -68,6 +68,8 @@ r3d_mesh_cli_fail(shell_fraction
                   "shell_fraction.yaml:4:.*shell_rings\\[1\\]: expected a whole number, got '10.5'")
 r3d_mesh_cli_fail(shell_and_grading
                   "shell_and_grading.yaml:5:.*shell_rings: needs a uniform size: cannot be combined with 'grading'")
+r3d_mesh_cli_fail(mean_polish_negative
+                  "mean_polish_negative.yaml:4:.*mesh.advanced.mean_polish: must be in \\[0, 10000\\], got -5")
 r3d_mesh_cli_fail(open_stl "open.stl: the STL surface is not closed: 4 open edges, 0 non-manifold edges; first: the edge .* is used by 1 triangle")
 add_test(NAME reactor3d_mesh_missing_file
          COMMAND ${_xf} "File does not exist: .*nope.yaml" $<TARGET_FILE:reactor3d> mesh
@@ -99,6 +101,13 @@ add_test(NAME reactor3d_mesh_improve_lift
                  -o ${CMAKE_CURRENT_BINARY_DIR}/gmsh_3k_lifted.msh --lift)
 set_tests_properties(reactor3d_mesh_improve_lift PROPERTIES LABELS unit
     PASS_REGULAR_EXPRESSION "candidate 'resampled': lifted [0-9]+ boundary nodes onto the smooth surface through the input's; volume -1\\.[0-9]+ % -> -0\\.[0-9]+ % of the input's")
+# --mean-polish: the global mean polish after the optimisation lifts the mean of the committed gmsh
+# 3k cylinder's improved mesh from 0.895 to 0.903 (measured; Q min 0.7509 -> 0.7504).
+add_test(NAME reactor3d_mesh_improve_mean_polish
+         COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_md}/gmsh_cylinder_3k.msh
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/gmsh_3k_polished.msh --mean-polish 200 --json)
+set_tests_properties(reactor3d_mesh_improve_mean_polish PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "\"q_mean\": 0\\.90[0-9]+, \"q_min\": 0\\.7[5-9]")
 # A coarse external mesh whose improved version loses volume: Gmsh's unoptimised rod with about
 # two elements across its radius (the stability case's 1.2 mm mesh). The in-place candidate is
 # kept and loses 2.41 % of the volume, beyond the 2 % tolerance: a warning says so.

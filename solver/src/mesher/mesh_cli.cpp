@@ -64,6 +64,11 @@ MeshCli::MeshCli(CLI::App& app) {
         ->add_option("--relax-steps", relax_steps_,
                      "Dynamic-method steps of the interior-node redistribution")
         ->check(CLI::Range(0, 100000));
+    improve_
+        ->add_option("--mean-polish", mean_polish_,
+                     "Steps of the global mean polish after the optimisation (0: off; "
+                     "mesher README, 'The global mean polish')")
+        ->check(CLI::Range(0, 10000));
     improve_->add_flag("--json", json_, "Print the report after improvement as JSON");
     improve_->add_flag("--no-redistribute", no_redistribute_,
                        "Only flips and smoothing (keep the input's connectivity where it is not "
@@ -140,6 +145,7 @@ int MeshCli::run() {
         o.redistribute = !no_redistribute_;
         o.lift = lift_;
         o.relax.max_steps = relax_steps_;
+        o.optimise.mean_polish_iterations = mean_polish_;
         const MeshResult res = improve_mesh(g, o);
         write_mesh(out_, res.grid);
         const QualityReport after = quality_report(res.grid);

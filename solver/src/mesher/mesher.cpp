@@ -983,6 +983,9 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
             r.entity.resize(r.grid.num_nodes());
             return r;
         };
+        // The mean polish runs once, on the mesh kept.
+        const int polish = oo.mean_polish_iterations;
+        oo.mean_polish_iterations = 0;
         Run best = run(oo);
         if (oo.collapse && oo.collapse_midpoint) {
             // Midpoint collapses help some meshes and cost others (cylinder 500k 0.694 -> 0.730,
@@ -1002,6 +1005,26 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         kind = std::move(best.kind);
         entity = std::move(best.entity);
         st.optimise = std::move(best.stats);
+        if (polish > 0) {
+            c.mobility.resize(g.num_nodes());
+            c.curve.resize(g.num_nodes());
+            for (std::size_t i = 0; i < g.num_nodes(); ++i) {
+                c.mobility[i] = kind[i] == NodeKind::interior ? NodeMobility::free
+                                : kind[i] == NodeKind::corner ? NodeMobility::fixed
+                                                              : NodeMobility::constrained;
+                c.curve[i] = kind[i] == NodeKind::curve ? entity[i] : -1;
+            }
+            const double q0 = st.optimise.q_mean_after;
+            st.optimise.mean_polish_steps =
+                mean_polish(g, c, polish, opt.optimise.mean_polish_floor);
+            const std::vector<double> q = tet_qualities(g);
+            st.optimise.q_min_after = *std::min_element(q.begin(), q.end());
+            st.optimise.q_mean_after =
+                std::accumulate(q.begin(), q.end(), 0.0) / static_cast<double>(q.size());
+            log::debug("mesh: mean polish, {} steps: Q mean {:.6f} -> {:.6f}, min {:.4f}",
+                       st.optimise.mean_polish_steps, q0, st.optimise.q_mean_after,
+                       st.optimise.q_min_after);
+        }
         st.t_optimise = seconds_since(t0);
     }
     check_mesh(d, g, res.kind, 0.1 * h, st);

@@ -133,6 +133,362 @@ public:
 
     void set_mean_above(double q) { mean_above_ = q; }
 
+    /// The global mean polish (OptimiseOptions::mean_polish_iterations): limited-memory BFGS
+    /// ascent of sum_t phi(Q_t) over every movable node at once, phi(Q) = Q - 1000 (floor +
+    /// 0.005 - Q)^2 below floor + 0.005, else Q. Constrained nodes move along their entities
+    /// (the gradient projected by the numerical Jacobian of `project`, each trial point
+    /// projected). A step is taken only if no tet falls below min(the mesh's Q min, floor) and
+    /// the sum rises (Armijo); nodes whose trial position the hooks refuse (admissibility, a
+    /// curve node passing its neighbour, a boundary face gaining a defect) are held where they
+    /// are for the rest of the polish. The mesh's topology does not change. Returns the number
+    /// of steps taken.
+    int mean_polish(int iterations, double floor) {
+        std::vector<std::int32_t> tl;
+        for (std::size_t t = 0; t < m_.tets.size(); ++t)
+            if (m_.alive[t])
+                tl.push_back(static_cast<std::int32_t>(t));
+        std::vector<std::int32_t> slot(m_.tets.size(), -1);
+        for (std::size_t k = 0; k < tl.size(); ++k)
+            slot[static_cast<std::size_t>(tl[k])] = static_cast<std::int32_t>(k);
+        std::vector<std::size_t> nodes;
+        for (std::size_t i = 0; i < m_.x.size(); ++i)
+            if (!m_.node_tets[i].empty() && mobility_[i] != NodeMobility::fixed)
+                nodes.push_back(i);
+        const std::size_t nt = tl.size(), nv = nodes.size();
+        if (nt == 0 || nv == 0 || iterations <= 0)
+            return 0;
+        constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+        std::vector<std::size_t> var(m_.x.size(), kNone); // node -> its index in `nodes`
+        for (std::size_t k = 0; k < nv; ++k)
+            var[nodes[k]] = k;
+        // The hard floor: min(the mesh's Q min, floor), set from the first evaluation (the same
+        // arithmetic as every later one).
+        double hard = -2;
+        const double soft = floor + 0.005;
+        const auto phi = [&](double q) {
+            const double d = std::max(0.0, soft - q);
+            return q - 1000.0 * d * d;
+        };
+        const auto dphi = [&](double q) { return 1.0 + 2000.0 * std::max(0.0, soft - q); };
+
+        // Boundary faces, their verdicts now, and the faces of each constrained node.
+        std::vector<BFace> bf;
+        std::vector<unsigned> off0;
+        std::vector<std::vector<std::int32_t>> node_faces(m_.x.size());
+        if (c_.face_defects) {
+            faces_.clear();
+            for (std::int32_t t : tl) {
+                const Tet& tt = m_.tets[static_cast<std::size_t>(t)];
+                for (std::size_t k = 0; k < 4; ++k) {
+                    Face f{};
+                    std::size_t n = 0;
+                    for (std::size_t j = 0; j < 4; ++j)
+                        if (j != k)
+                            f[n++] = tt[j];
+                    Face key = f;
+                    std::sort(key.begin(), key.end());
+                    faces_.push_back({key, f, tt[k]});
+                }
+            }
+            std::sort(faces_.begin(), faces_.end(),
+                      [](const FaceUse& a, const FaceUse& b) { return a.key < b.key; });
+            for (std::size_t i = 0; i < faces_.size();) {
+                std::size_t j = i + 1;
+                while (j < faces_.size() && faces_[j].key == faces_[i].key)
+                    ++j;
+                if (j == i + 1)
+                    bf.push_back({faces_[i].face, faces_[i].apex});
+                i = j;
+            }
+            judge(bf);
+            off0 = off_;
+            for (std::size_t f = 0; f < bf.size(); ++f)
+                for (std::int32_t v : bf[f].f)
+                    node_faces[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(f));
+        }
+        // Each node's shortest edge, the length scale of its steps.
+        std::vector<double> len(nv, 0.0);
+        for (std::size_t k = 0; k < nv; ++k) {
+            double l = 1e300;
+            for (std::int32_t t : m_.node_tets[nodes[k]])
+                for (std::int32_t w : m_.tets[static_cast<std::size_t>(t)])
+                    if (static_cast<std::size_t>(w) != nodes[k])
+                        l = std::min(l, norm(m_.x[static_cast<std::size_t>(w)] - m_.x[nodes[k]]));
+            len[k] = l;
+        }
+        std::vector<std::uint8_t> held(nv, 0);
+        std::vector<std::array<double, 9>> proj(nv);
+        const auto tangents = [&]() { // the projection's Jacobian at each constrained node
+            for (std::size_t k = 0; k < nv; ++k) {
+                auto& J = proj[k];
+                J = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+                if (held[k] || mobility_[nodes[k]] != NodeMobility::constrained)
+                    continue;
+                const double e = 1e-5 * len[k];
+                for (int a = 0; a < 3 && !held[k]; ++a) {
+                    Vec3 p = m_.x[nodes[k]], q = p;
+                    (a == 0 ? p.x : a == 1 ? p.y : p.z) += e;
+                    (a == 0 ? q.x : a == 1 ? q.y : q.z) -= e;
+                    if (!c_.project(nodes[k], p) || !c_.project(nodes[k], q)) {
+                        held[k] = 1;
+                        break;
+                    }
+                    const Vec3 col = (p - q) * (0.5 / e);
+                    J[static_cast<std::size_t>(a)] = col.x;
+                    J[static_cast<std::size_t>(3 + a)] = col.y;
+                    J[static_cast<std::size_t>(6 + a)] = col.z;
+                }
+            }
+        };
+        // Each node's corners among the tets (tet slot * 4 + corner), for the gradient's gather.
+        std::vector<std::size_t> inc_start(nv + 1, 0), inc;
+        for (std::size_t k = 0; k < nv; ++k) {
+            for (std::int32_t t : m_.node_tets[nodes[k]]) {
+                const Tet& tt = m_.tets[static_cast<std::size_t>(t)];
+                const auto j = static_cast<std::size_t>(
+                    std::find(tt.begin(), tt.end(), static_cast<std::int32_t>(nodes[k])) -
+                    tt.begin());
+                inc.push_back(4 * static_cast<std::size_t>(slot[static_cast<std::size_t>(t)]) + j);
+            }
+            inc_start[k + 1] = inc.size();
+        }
+        std::vector<double> qt(nt);
+        std::vector<std::array<Vec3, 4>> gt(nt);
+        int evaluations = 0, n_floor = 0, n_half = 0, n_refused = 0;
+        std::vector<std::size_t> again;
+        // phi summed at the current positions (and the per-tet gradients); false if a tet
+        // falls below `hard`.
+        // Q and its phi-weighted gradient of the tets in slots [0, n) (all tets) or of `some`.
+        const auto eval_tet = [&](std::size_t k) {
+            const Tet& t = m_.tets[static_cast<std::size_t>(tl[k])];
+            const auto X = [&](std::size_t j) { return m_.x[static_cast<std::size_t>(t[j])]; };
+            qt[k] = radius_ratio_gradient(X(0), X(1), X(2), X(3), gt[k].data());
+            const double w = dphi(qt[k]);
+            for (Vec3& v : gt[k])
+                v *= w;
+        };
+        const auto evaluate = [&](const std::vector<std::size_t>* some, double& F) {
+            const auto n = static_cast<std::ptrdiff_t>(some ? some->size() : nt);
+#pragma omp parallel for schedule(static)
+            for (std::ptrdiff_t k = 0; k < n; ++k)
+                eval_tet(some ? (*some)[static_cast<std::size_t>(k)] : static_cast<std::size_t>(k));
+            evaluations += some == nullptr;
+            F = 0; // summed in order: the same result on any number of threads
+            bool ok = true;
+            for (double q : qt) {
+                F += phi(q);
+                ok = ok && q >= hard;
+            }
+            return ok;
+        };
+        std::vector<double> g(3 * nv), d(3 * nv);
+        const auto gradient = [&]() {
+            const auto n = static_cast<std::ptrdiff_t>(nv);
+#pragma omp parallel for schedule(static)
+            for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
+                const auto k = static_cast<std::size_t>(kk);
+                Vec3 s{};
+                if (!held[k])
+                    for (std::size_t e = inc_start[k]; e < inc_start[k + 1]; ++e)
+                        s += gt[inc[e] / 4][inc[e] % 4];
+                const auto& J = proj[k];
+                g[3 * k] = J[0] * s.x + J[1] * s.y + J[2] * s.z;
+                g[3 * k + 1] = J[3] * s.x + J[4] * s.y + J[5] * s.z;
+                g[3 * k + 2] = J[6] * s.x + J[7] * s.y + J[8] * s.z;
+            }
+        };
+        const auto vdot = [](const std::vector<double>& a, const std::vector<double>& b) {
+            double s = 0;
+            for (std::size_t i = 0; i < a.size(); ++i)
+                s += a[i] * b[i];
+            return s;
+        };
+        constexpr std::size_t kMemory = 8;
+        std::vector<std::vector<double>> ss, ys;
+        std::vector<double> rho;
+        std::vector<Vec3> x0(nv);
+        double F = 0;
+        tangents();
+        evaluate(nullptr, F);
+        hard = std::min(floor, *std::min_element(qt.begin(), qt.end()));
+        gradient();
+        int steps = 0, stalls = 0;
+        for (int it = 0; it < iterations; ++it) {
+            // The direction: the two-loop recursion on the (ascent) gradient.
+            d = g;
+            std::vector<double> al(ss.size());
+            for (std::size_t i = ss.size(); i-- > 0;) {
+                al[i] = rho[i] * vdot(ss[i], d);
+                for (std::size_t j = 0; j < d.size(); ++j)
+                    d[j] -= al[i] * ys[i][j];
+            }
+            if (!ss.empty()) {
+                const double gam = vdot(ss.back(), ys.back()) / vdot(ys.back(), ys.back());
+                for (double& v : d)
+                    v *= gam;
+            } else { // steepest ascent, the largest step 5 % of the node's shortest edge
+                double r = 0;
+                for (std::size_t k = 0; k < nv; ++k)
+                    r = std::max(r, std::sqrt(g[3 * k] * g[3 * k] + g[3 * k + 1] * g[3 * k + 1] +
+                                              g[3 * k + 2] * g[3 * k + 2]) /
+                                        len[k]);
+                if (!(r > 0))
+                    break;
+                for (double& v : d)
+                    v *= 0.05 / r;
+            }
+            for (std::size_t i = 0; i < ss.size(); ++i) {
+                const double b = rho[i] * vdot(ys[i], d);
+                for (std::size_t j = 0; j < d.size(); ++j)
+                    d[j] += ss[i][j] * (al[i] - b);
+            }
+            for (std::size_t k = 0; k < nv; ++k)
+                if (held[k])
+                    d[3 * k] = d[3 * k + 1] = d[3 * k + 2] = 0;
+            double slope = vdot(g, d);
+            if (!(slope > 0)) {
+                if (ss.empty())
+                    break;
+                ss.clear(), ys.clear(), rho.clear();
+                continue;
+            }
+            for (std::size_t k = 0; k < nv; ++k)
+                x0[k] = m_.x[nodes[k]];
+            bool taken = false;
+            double alpha = 1, F1 = 0;
+            for (int trial = 0; trial < 40 && !taken; ++trial) {
+                for (std::size_t k = 0; k < nv; ++k) {
+                    Vec3 y = x0[k];
+                    if (!held[k]) {
+                        y += alpha * Vec3{d[3 * k], d[3 * k + 1], d[3 * k + 2]};
+                        if (mobility_[nodes[k]] == NodeMobility::constrained &&
+                            !c_.project(nodes[k], y)) {
+                            held[k] = 1;
+                            y = x0[k];
+                        }
+                    }
+                    m_.x[nodes[k]] = y;
+                }
+                bool above = evaluate(nullptr, F1);
+                // Tets the step would take below the floor: their nodes sit this step out (back
+                // where they were), and only the tets around them are evaluated again.
+                for (int hold = 0; !above && hold < 4; ++hold) {
+                    ++n_floor;
+                    again.clear();
+                    for (std::size_t k = 0; k < nt; ++k)
+                        if (qt[k] < hard)
+                            for (std::int32_t v : m_.tets[static_cast<std::size_t>(tl[k])]) {
+                                const std::size_t j = var[static_cast<std::size_t>(v)];
+                                if (j == kNone)
+                                    continue;
+                                d[3 * j] = d[3 * j + 1] = d[3 * j + 2] = 0;
+                                m_.x[nodes[j]] = x0[j];
+                                for (std::int32_t t : m_.node_tets[nodes[j]])
+                                    again.push_back(static_cast<std::size_t>(
+                                        slot[static_cast<std::size_t>(t)]));
+                            }
+                    std::sort(again.begin(), again.end());
+                    again.erase(std::unique(again.begin(), again.end()), again.end());
+                    above = evaluate(&again, F1);
+                }
+                slope = vdot(g, d);
+                if (!(slope > 0))
+                    break;
+                if (!above || !(F1 >= F + 1e-4 * alpha * slope)) {
+                    alpha *= 0.5;
+                    ++n_half;
+                    continue;
+                }
+                // The hooks' verdicts on the nodes that moved.
+                bool refused = false;
+                for (std::size_t k = 0; k < nv; ++k) {
+                    const std::size_t v = nodes[k];
+                    if (held[k] ||
+                        (m_.x[v].x == x0[k].x && m_.x[v].y == x0[k].y && m_.x[v].z == x0[k].z))
+                        continue;
+                    if (!admissible(v, m_.x[v]) || passes_curve_node(v, x0[k], m_.x[v])) {
+                        held[k] = 1;
+                        refused = true;
+                    }
+                }
+                if (c_.face_defects) {
+                    std::vector<BFace> one(1);
+                    for (std::size_t f = 0; f < bf.size(); ++f) {
+                        bool moved = false;
+                        for (std::int32_t v : bf[f].f)
+                            moved = moved || mobility_[static_cast<std::size_t>(v)] ==
+                                                 NodeMobility::constrained;
+                        if (!moved)
+                            continue;
+                        one[0] = bf[f];
+                        judge(one);
+                        if ((off_[0] & ~off0[f]) == 0)
+                            continue;
+                        for (std::int32_t v : bf[f].f)
+                            if (var[static_cast<std::size_t>(v)] != kNone)
+                                held[var[static_cast<std::size_t>(v)]] = 1;
+                        refused = true;
+                    }
+                }
+                if (refused) { // try again without the held nodes
+                    ++n_refused;
+                    for (std::size_t k = 0; k < nv; ++k)
+                        if (held[k])
+                            d[3 * k] = d[3 * k + 1] = d[3 * k + 2] = 0;
+                    slope = vdot(g, d);
+                    if (!(slope > 0))
+                        break;
+                    continue;
+                }
+                taken = true;
+            }
+            if (!taken) {
+                for (std::size_t k = 0; k < nv; ++k)
+                    m_.x[nodes[k]] = x0[k];
+                evaluate(nullptr, F);
+                if (ss.empty() || ++stalls > 2)
+                    break;
+                ss.clear(), ys.clear(), rho.clear();
+                continue;
+            }
+            ++steps;
+            stalls = 0;
+            const double gain = F1 - F;
+            F = F1;
+            const std::vector<double> g0 = g;
+            if (it % 10 == 9)
+                tangents();
+            gradient(); // qt and gt are those of the accepted trial
+            std::vector<double> s(3 * nv), y(3 * nv);
+            for (std::size_t k = 0; k < nv; ++k) {
+                const Vec3 dx = m_.x[nodes[k]] - x0[k];
+                s[3 * k] = dx.x, s[3 * k + 1] = dx.y, s[3 * k + 2] = dx.z;
+            }
+            for (std::size_t j = 0; j < y.size(); ++j)
+                y[j] = g0[j] - g[j];
+            const double sy = vdot(s, y);
+            if (sy > 1e-12 * std::sqrt(vdot(s, s) * vdot(y, y))) {
+                if (ss.size() == kMemory) {
+                    ss.erase(ss.begin()), ys.erase(ys.begin()), rho.erase(rho.begin());
+                }
+                ss.push_back(std::move(s)), ys.push_back(std::move(y)), rho.push_back(1.0 / sy);
+            }
+            if (gain < 1e-12 * static_cast<double>(nt))
+                break;
+        }
+        std::size_t nheld = 0;
+        for (auto h : held)
+            nheld += h;
+        log::debug("mean polish: {} steps, {} evaluations ({} floor holds, {} halvings, {} "
+                   "refusals), {} nodes held",
+                   steps, evaluations, n_floor, n_half, n_refused, nheld);
+        for (std::size_t k = 0; k < nt; ++k)
+            m_.q[static_cast<std::size_t>(tl[k])] = qt[k];
+        ++m_.version; // positions changed: no cached verdict holds
+        last_.node = kNoNode;
+        return steps;
+    }
+
     /// The defects (NodeConstraints::face_defects) of the boundary faces among `tets` (faces
     /// only one of them has) that hold one of `nodes`, at the current positions: the number of
     /// faces with each kind, {off the surface, facing in}; `off_` gets every such face's bits,
@@ -559,7 +915,9 @@ public:
                     return false;
         return true;
     }
-    std::size_t collapsed() const { return collapsed_; }
+    std::size_t collapsed() const {
+        return collapsed_;
+    }
 
     /// The retriangulation of one region's part of the star of edge (a, b).
     struct Plan {
@@ -1278,15 +1636,27 @@ OptimiseStats optimise(TetGrid& g, const NodeConstraints& c, const OptimiseOptio
         for (int p = 0; p < opt.polish_passes && smooth_pass() > 0; ++p)
             ++st.polish_passes;
     }
+    if (opt.mean_polish_iterations > 0)
+        st.mean_polish_steps = o.mean_polish(opt.mean_polish_iterations, opt.mean_polish_floor);
     q_stats(m, st.q_min_after, st.q_mean_after);
     m.write(g, st.node_origin);
     log::debug(
         "optimise: {} passes, {} edge removals, {} 2-3 flips, {} splits, {} collapses, {} "
-        "smoothings, {} joint, {} polish passes; Q min {:.4f} -> {:.4f}, mean {:.4f} -> {:.4f}",
+        "smoothings, {} joint, {} polish passes, {} mean polish steps; Q min {:.4f} -> {:.4f}, "
+        "mean {:.4f} -> {:.4f}",
         st.passes, st.edge_removals, st.flips23, st.splits, st.collapses, st.smoothed,
-        st.joint_moves, st.polish_passes, st.q_min_before, st.q_min_after, st.q_mean_before,
-        st.q_mean_after);
+        st.joint_moves, st.polish_passes, st.mean_polish_steps, st.q_min_before, st.q_min_after,
+        st.q_mean_before, st.q_mean_after);
     return st;
+}
+
+int mean_polish(TetGrid& g, const NodeConstraints& c, int iterations, double floor) {
+    EditMesh m(g);
+    Optimiser o(m, c, OptimiseOptions{});
+    const int steps = o.mean_polish(iterations, floor);
+    std::vector<std::int32_t> origin;
+    m.write(g, origin);
+    return steps;
 }
 
 std::vector<std::int32_t> boundary_faces(const TetGrid& g) {

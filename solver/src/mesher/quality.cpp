@@ -33,6 +33,51 @@ double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) 
     return det > 0 ? q : -q;
 }
 
+double radius_ratio_gradient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                             Vec3 grad[4]) {
+    const Vec3 u = b - a, v = c - a, w = d - a;
+    const Vec3 vw = cross(v, w), wu = cross(w, u), uv = cross(u, v);
+    const double det = dot(u, vw); // 6 V
+    const double uu = dot(u, u), vv = dot(v, v), ww = dot(w, w);
+    const Vec3 n = uu * vw + vv * wu + ww * uv;
+    const double nn = norm(n);
+    // Faces and the gradient of their areas: for a face (p, q, r) with unit normal e,
+    // d|face| / dp = (q - r) x e / 2 (and cyclically).
+    const Vec3 p[4] = {a, b, c, d};
+    static constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+    Vec3 ds[4]{};
+    double s = 0;
+    for (const auto& f : kFaces) {
+        const Vec3 &p0 = p[f[0]], &p1 = p[f[1]], &p2 = p[f[2]];
+        const Vec3 m = cross(p1 - p0, p2 - p0);
+        const double mm = norm(m);
+        s += 0.5 * mm;
+        if (mm == 0.0)
+            continue;
+        const Vec3 e = m * (1.0 / mm);
+        ds[f[0]] += 0.5 * cross(p1 - p2, e);
+        ds[f[1]] += 0.5 * cross(p2 - p0, e);
+        ds[f[2]] += 0.5 * cross(p0 - p1, e);
+    }
+    for (int k = 0; k < 4; ++k)
+        grad[k] = Vec3{};
+    if (det == 0.0 || nn == 0.0 || s == 0.0)
+        return 0.0;
+    const double q = 3.0 * det * det / (s * nn);
+    // d|n| along the edges: with e = n / |n|, d|n|/du = 2 (e . v x w) u + |v|^2 e x w +
+    // |w|^2 v x e, and cyclically in (u, v, w).
+    const Vec3 e = n * (1.0 / nn);
+    const Vec3 dnu = 2.0 * dot(e, vw) * u + vv * cross(e, w) + ww * cross(v, e);
+    const Vec3 dnv = 2.0 * dot(e, wu) * v + ww * cross(e, u) + uu * cross(w, e);
+    const Vec3 dnw = 2.0 * dot(e, uv) * w + uu * cross(e, v) + vv * cross(u, e);
+    const Vec3 dn[4] = {-1.0 * (dnu + dnv + dnw), dnu, dnv, dnw};
+    const Vec3 ddet[4] = {-1.0 * (vw + wu + uv), vw, wu, uv};
+    const double sign = det > 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 4; ++k)
+        grad[k] = sign * q * ((2.0 / det) * ddet[k] - (1.0 / s) * ds[k] - (1.0 / nn) * dn[k]);
+    return sign * q;
+}
+
 void dihedral_range_deg(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double& lo,
                         double& hi) {
     // Face normals (outward up to a common sign); the dihedral angle at the edge shared by faces

@@ -49,7 +49,8 @@ MeshScene load_mesh_scene(const std::string& path) {
                         "free_depth",     "interior_gap",      "peel_below",     "insert_above",
                         "gradient_below", "smooth_below",      "mean_above",     "flip_below",
                         "collapse_below", "polish_mean_above", "odt_iterations", "odt_surface",
-                        "shell_rings",    "shell_depth",       "shell_axial",    "repair_rounds"});
+                        "shell_rings",    "shell_depth",       "shell_axial",    "repair_rounds",
+                        "mean_polish",    "mean_polish_floor"});
         const auto pos = yaml::Range::positive();
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
         o.place.surface_spacing = a->number_or("surface_spacing", o.place.surface_spacing, pos);
@@ -73,6 +74,10 @@ MeshScene load_mesh_scene(const std::string& path) {
             a->number_or("collapse_below", o.optimise.collapse_below, yaml::Range::closed(0, 1));
         o.odt_iterations =
             static_cast<int>(a->integer_or("odt_iterations", 0, yaml::Range::closed(0, 100)));
+        o.optimise.mean_polish_iterations = static_cast<int>(a->integer_or(
+            "mean_polish", o.optimise.mean_polish_iterations, yaml::Range::closed(0, 10000)));
+        o.optimise.mean_polish_floor = a->number_or(
+            "mean_polish_floor", o.optimise.mean_polish_floor, yaml::Range::closed(0, 1));
         o.repair_rounds = static_cast<int>(
             a->integer_or("repair_rounds", o.repair_rounds, yaml::Range::closed(0, 100)));
         o.odt_surface = a->boolean_or("odt_surface", o.odt_surface);

@@ -191,3 +191,43 @@ TEST(Optimise, LongEdgeSplitHalvesANeedle) {
     EXPECT_TRUE(Close(total_volume(g), v0, {.rel = 1e-12}));
     EXPECT_TRUE(Close(quality_report(g).q_min, 0.63738, {.abs = 1e-4}));
 }
+
+TEST(Optimise, MeanPolishRaisesTheMeanOnAFixedTopology) {
+    // The displaced-node cube, planar boundary nodes sliding in their faces (boundary_constraints):
+    // the global polish moves every node at once. It keeps the tets and the volume, keeps the
+    // sliding nodes in their faces, raises the mean and lets no tet below min(Q min, floor).
+    const std::vector<Vec3> pts = displaced_cube_points();
+    TetGrid g = delaunay_grid(pts, 1);
+    const NodeConstraints c = boundary_constraints(g);
+    std::size_t sliding = 0;
+    for (auto m : c.mobility)
+        sliding += m == NodeMobility::constrained;
+    EXPECT_GT(sliding, 0u);
+    const auto tets0 = g.tets;
+    const double v0 = total_volume(g);
+    const QualityReport before = quality_report(g);
+    const int steps = mean_polish(g, c, 200, 0.5);
+    const QualityReport after = quality_report(g);
+    EXPECT_GT(steps, 10);
+    EXPECT_EQ(g.tets, tets0);
+    EXPECT_TRUE(Close(total_volume(g), v0, {.rel = 1e-12}));
+    EXPECT_GT(after.q_mean, before.q_mean + 0.01);
+    EXPECT_GE(after.q_min, std::min(before.q_min, 0.5));
+    for (std::size_t i = 0; i < g.num_nodes(); ++i) {
+        const Vec3 p = pts[i], x = g.node(i);
+        if (c.mobility[i] == NodeMobility::fixed) {
+            EXPECT_EQ(x.x, p.x);
+            EXPECT_EQ(x.y, p.y);
+            EXPECT_EQ(x.z, p.z);
+        } else if (c.mobility[i] == NodeMobility::constrained) { // still on its cube face
+            const bool on = (p.x == x.x && (p.x == 0 || p.x == 3)) ||
+                            (p.y == x.y && (p.y == 0 || p.y == 3)) ||
+                            (p.z == x.z && (p.z == 0 || p.z == 3));
+            EXPECT_TRUE(on);
+        }
+    }
+    // A second polish from there finds little more: the first converged.
+    const int again = mean_polish(g, c, 200, 0.5);
+    EXPECT_LT(quality_report(g).q_mean, after.q_mean + 1e-4);
+    EXPECT_GE(again, 0);
+}

@@ -35,6 +35,7 @@ private:
     bool json_ = false, no_opt_ = false, no_redistribute_ = false, lift_ = false;
     int passes_ = 8;
     int relax_steps_ = 300;
+    int mean_polish_ = 0;
 };
 
 } // namespace r3d::mesher

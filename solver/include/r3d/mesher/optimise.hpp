@@ -84,6 +84,13 @@ struct OptimiseOptions {
     /// (off when not below mean_above). Generated meshes use 0.75 (generation_optimise_options).
     double polish_mean_above = 1.0;
     int polish_passes = 4;
+    /// Last, up to this many steps of the global mean polish (0: off): limited-memory BFGS
+    /// ascent of the sum of Q over all movable nodes at once (constrained ones along their
+    /// entities), no tet going below min(the mesh's Q min, mean_polish_floor), tets under
+    /// mean_polish_floor + 0.005 penalised; no topology change. Node-by-node smoothing leaves
+    /// the collective moves that this finds.
+    int mean_polish_iterations = 0;
+    double mean_polish_floor = 0.75;
     /// Tets below this Q that no flip improves get their longest edge split (if the hook allows).
     double split_below = 0.6;
     /// Tets below collapse_below (and flip_below) that no flip improves may lose a node: one end
@@ -103,6 +110,7 @@ struct OptimiseStats {
     std::size_t flips23 = 0, edge_removals = 0, smoothed = 0, splits = 0, collapses = 0,
                 joint_moves = 0;
     int polish_passes = 0;
+    int mean_polish_steps = 0;
     /// Old index of every node of the optimised grid when collapses dropped nodes; else empty.
     std::vector<std::int32_t> node_origin;
     int passes = 0;
@@ -113,6 +121,10 @@ struct OptimiseStats {
 /// collapses, see OptimiseStats::node_origin).
 /// Requires positively oriented tets.
 OptimiseStats optimise(TetGrid& g, const NodeConstraints& c, const OptimiseOptions& opt);
+
+/// The global mean polish alone (OptimiseOptions::mean_polish_iterations) on g, whose topology
+/// it keeps; returns the number of steps taken. c as for optimise (split and collapse unused).
+int mean_polish(TetGrid& g, const NodeConstraints& c, int iterations, double floor);
 
 /// Per node of g, its neighbours along feature edges: boundary edges (of the boundary faces bf,
 /// three node indices each) whose two faces meet at more than 25 degrees.

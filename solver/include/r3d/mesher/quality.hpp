@@ -21,6 +21,12 @@ using geometry::Vec3;
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// Radius ratio 3 r_in / R_circ, in [0, 1]; negative (-Q) for an inverted tet.
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// The radius ratio (as radius_ratio) and its gradient with respect to each corner's position,
+/// in closed form: Q = 3 (6V)^2 / (S |n|), S the total face area and n = |u|^2 v x w +
+/// |v|^2 w x u + |w|^2 u x v (u, v, w the edges from a; the circumradius is |n| / (12 V)).
+/// Degenerate tets give 0 and a zero gradient.
+double radius_ratio_gradient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                             Vec3 grad[4]);
 /// The smallest of the six dihedral angles (degrees).
 double min_dihedral_deg(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// Both the smallest and the largest dihedral angle (degrees).
