@@ -4,8 +4,9 @@ mesh:
   target_tets: 54600   # BCC estimate; lands at about 50000 tets after the boundary gap
   seed: 1
   # Smooth every node, not only those of tets below Q 0.9 (solver/src/mesher/README.md: on this
-  # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min).
-  advanced: {smooth_below: 1.0}
+  # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min);
+  # then 50 steps of the global mean polish (README, "The global mean polish").
+  advanced: {smooth_below: 1.0, mean_polish: 50}
 bodies:
   - name: cylinder
     region: 1

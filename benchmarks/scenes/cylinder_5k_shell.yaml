@@ -1,13 +1,14 @@
 # cylinder_5k.yaml with the opt-in structured cylinder shell (solver/src/mesher/README.md):
 # rings of 16, 16, 11 and 6 nodes, each turned half a step from its neighbours (bent BCC (110)
 # layers), in planes a / sqrt(2) apart; the axis is filled by the dynamic method. The optimiser
-# smooths every node (smooth_below 1) and polishes balls whose worst tet stays above 0.8.
+# smooths every node (smooth_below 1) and polishes balls whose worst tet stays above 0.8; then up
+# to 500 steps of the global mean polish with no tet below 0.8 (README, "The global mean polish").
 #   reactor3d mesh benchmarks/scenes/cylinder_5k_shell.yaml -o cylinder_5k_shell.msh
 mesh:
   target_tets: 5000  # sets a = 0.335 m; the shell, not the BCC estimate, sets the count (~5.1k)
   seed: 1
   advanced: {shell_rings: [16, 16, 11, 6], shell_depth: 0.96, shell_axial: 1.0, r0_ratio: 0.85,
-             smooth_below: 1.0, polish_mean_above: 0.8}
+             smooth_below: 1.0, polish_mean_above: 0.8, mean_polish: 500, mean_polish_floor: 0.8}
 bodies:
   - name: cylinder
     region: 1

@@ -141,9 +141,10 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
 
 TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
-    // (rings of 16, 16, 11, 6 nodes). Measured: 5130 tets, Q 0.9295 / 0.8000, min dihedral
-    // 46.1 deg, volume -1.92 % of 5 pi (16 chords round the rim), against cylinder_5k.yaml's
-    // 4888 tets, 0.9117 / 0.7430, 32.9 deg.
+    // (rings of 16, 16, 11, 6 nodes) and the global mean polish (floor 0.8). Measured: 5130 tets,
+    // Q 0.92974 / 0.8049, min dihedral 47.2 deg, volume -1.92 % of 5 pi (16 chords round the
+    // rim), against cylinder_5k.yaml's 4888 tets, 0.9117 / 0.7430, 32.9 deg; without the polish
+    // 0.92953 / 0.8000, 46.1 deg.
     const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const Domain db(base.bodies,
                     {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
@@ -155,9 +156,9 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     EXPECT_GT(on.tets, 4500u);
     EXPECT_LT(on.tets, 5500u);
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
-    EXPECT_GT(on.q_mean, 0.927);
+    EXPECT_GT(on.q_mean, 0.9296); // the polish's +0.0002 (deterministic per seed)
     EXPECT_GT(on.q_mean, off.q_mean + 0.015);
-    EXPECT_GE(on.q_min, 0.79);
+    EXPECT_GE(on.q_min, 0.8); // the polish's floor
     EXPECT_GT(on.min_dihedral_deg, 40.0);
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.025}));
 }
