@@ -171,40 +171,14 @@ public:
         };
         const auto dphi = [&](double q) { return 1.0 + 2000.0 * std::max(0.0, soft - q); };
 
-        // Boundary faces, their verdicts now, and the faces of each constrained node.
+        // The mesh's boundary faces and their verdicts now.
         std::vector<BFace> bf;
         std::vector<unsigned> off0;
-        std::vector<std::vector<std::int32_t>> node_faces(m_.x.size());
         if (c_.face_defects) {
-            faces_.clear();
-            for (std::int32_t t : tl) {
-                const Tet& tt = m_.tets[static_cast<std::size_t>(t)];
-                for (std::size_t k = 0; k < 4; ++k) {
-                    Face f{};
-                    std::size_t n = 0;
-                    for (std::size_t j = 0; j < 4; ++j)
-                        if (j != k)
-                            f[n++] = tt[j];
-                    Face key = f;
-                    std::sort(key.begin(), key.end());
-                    faces_.push_back({key, f, tt[k]});
-                }
-            }
-            std::sort(faces_.begin(), faces_.end(),
-                      [](const FaceUse& a, const FaceUse& b) { return a.key < b.key; });
-            for (std::size_t i = 0; i < faces_.size();) {
-                std::size_t j = i + 1;
-                while (j < faces_.size() && faces_[j].key == faces_[i].key)
-                    ++j;
-                if (j == i + 1)
-                    bf.push_back({faces_[i].face, faces_[i].apex});
-                i = j;
-            }
+            copy_tets(tl);
+            collect_boundary_faces(scratch_, nullptr, 0, bf);
             judge(bf);
             off0 = off_;
-            for (std::size_t f = 0; f < bf.size(); ++f)
-                for (std::int32_t v : bf[f].f)
-                    node_faces[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(f));
         }
         // Each node's shortest edge, the length scale of its steps.
         std::vector<double> len(nv, 0.0);
@@ -506,8 +480,8 @@ public:
         Face f;
         std::int32_t apex;
     };
-    /// The boundary faces among `tets` that hold one of `nodes`, in the order of their sorted
-    /// nodes.
+    /// The boundary faces among `tets` that hold one of `nodes` (all of them for nullptr), in the
+    /// order of their sorted nodes.
     void collect_boundary_faces(const std::vector<Tet>& tets, const std::int32_t* nodes,
                                 std::size_t nn, std::vector<BFace>& out) {
         out.clear();
@@ -520,7 +494,8 @@ public:
                 for (std::size_t j = 0; j < 4; ++j)
                     if (j != k) {
                         f[n++] = tt[j];
-                        held = held || std::find(nodes, nodes + nn, tt[j]) != nodes + nn;
+                        held = held || nodes == nullptr ||
+                               std::find(nodes, nodes + nn, tt[j]) != nodes + nn;
                     }
                 if (!held)
                     continue;
