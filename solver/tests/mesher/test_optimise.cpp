@@ -231,3 +231,32 @@ TEST(Optimise, MeanPolishRaisesTheMeanOnAFixedTopology) {
     EXPECT_LT(quality_report(g).q_mean, after.q_mean + 1e-4);
     EXPECT_GE(again, 0);
 }
+
+TEST(Optimise, MeanPolishHoldsANodeTheAdmissibilityHookRefuses) {
+    // The displaced-node cube, boundary fixed: the polish would take the node at (2.88, 2.2,
+    // 2.83) towards its cube centre (2.5, 2.5, 2.5). A hook that keeps it at x >= 2.87 is asked,
+    // refuses, and the node is held where it was then; the other nodes still move and the mean
+    // rises.
+    const std::vector<Vec3> pts = displaced_cube_points();
+    const std::size_t moved = pts.size() - 1;
+    const auto run = [&](bool hook, std::size_t& asked) {
+        TetGrid g = delaunay_grid(pts, 3);
+        NodeConstraints c = all_fixed_boundary(g);
+        if (hook)
+            c.admissible = [&asked, moved](std::size_t i, std::int32_t region, const Vec3& y) {
+                EXPECT_EQ(region, 3);
+                asked += i == moved;
+                return i != moved || y.x >= 2.87;
+            };
+        const double q0 = quality_report(g).q_mean;
+        mean_polish(g, c, 100, 0.3);
+        EXPECT_GT(quality_report(g).q_mean, q0 + 0.005);
+        return g.node(moved);
+    };
+    std::size_t asked = 0;
+    const Vec3 free_x = run(false, asked);
+    EXPECT_LT(free_x.x, 2.8);
+    const Vec3 held = run(true, asked);
+    EXPECT_GT(asked, 0u);
+    EXPECT_GE(held.x, 2.87); // held where the hook first refused it
+}
