@@ -60,6 +60,19 @@ TetGrid delaunay_grid(const std::vector<Vec3>& pts, std::int32_t region) {
     g.region.assign(g.num_tets(), region);
     return g;
 }
+// The displaced-node cube's grid (region 3) with its boundary fixed; with `hook`, the
+// admissibility hook keeps node `moved` at x >= `limit` and counts how often it was asked.
+NodeConstraints hooked_cube(const TetGrid& g, std::size_t moved, bool hook, double limit,
+                            std::size_t& asked) {
+    NodeConstraints c = all_fixed_boundary(g);
+    if (hook)
+        c.admissible = [&asked, moved, limit](std::size_t i, std::int32_t region, const Vec3& y) {
+            EXPECT_EQ(region, 3);
+            asked += i == moved;
+            return i != moved || y.x >= limit;
+        };
+    return c;
+}
 } // namespace
 
 TEST(Optimise, ThreeTwoFlipRemovesTheBadEdge) {
@@ -129,13 +142,7 @@ TEST(Optimise, FreeNodesStayWhereTheAdmissibilityHookAllows) {
     const std::size_t moved = pts.size() - 1;
     const auto run = [&](bool hook, std::size_t& asked) {
         TetGrid g = delaunay_grid(pts, 3);
-        NodeConstraints c = all_fixed_boundary(g);
-        if (hook)
-            c.admissible = [&asked, moved](std::size_t i, std::int32_t region, const Vec3& y) {
-                EXPECT_EQ(region, 3);
-                asked += i == moved;
-                return i != moved || y.x >= 2.8;
-            };
+        const NodeConstraints c = hooked_cube(g, moved, hook, 2.8, asked);
         OptimiseOptions o;
         o.collapse = false; // keep the node (a collapse would drop it)
         o.flips = false;
@@ -241,13 +248,7 @@ TEST(Optimise, MeanPolishHoldsANodeTheAdmissibilityHookRefuses) {
     const std::size_t moved = pts.size() - 1;
     const auto run = [&](bool hook, std::size_t& asked) {
         TetGrid g = delaunay_grid(pts, 3);
-        NodeConstraints c = all_fixed_boundary(g);
-        if (hook)
-            c.admissible = [&asked, moved](std::size_t i, std::int32_t region, const Vec3& y) {
-                EXPECT_EQ(region, 3);
-                asked += i == moved;
-                return i != moved || y.x >= 2.87;
-            };
+        const NodeConstraints c = hooked_cube(g, moved, hook, 2.87, asked);
         const double q0 = quality_report(g).q_mean;
         mean_polish(g, c, 100, 0.3);
         EXPECT_GT(quality_report(g).q_mean, q0 + 0.005);
