@@ -230,9 +230,7 @@ public:
         std::vector<std::array<Vec3, 4>> gt(nt);
         int evaluations = 0, n_floor = 0, n_half = 0, n_refused = 0;
         std::vector<std::size_t> again;
-        // phi summed at the current positions (and the per-tet gradients); false if a tet
-        // falls below `hard`.
-        // Q and its phi-weighted gradient of the tets in slots [0, n) (all tets) or of `some`.
+        // Q and its phi-weighted gradient of the tet in slot k.
         const auto eval_tet = [&](std::size_t k) {
             const Tet& t = m_.tets[static_cast<std::size_t>(tl[k])];
             const auto X = [&](std::size_t j) { return m_.x[static_cast<std::size_t>(t[j])]; };
@@ -241,6 +239,8 @@ public:
             for (Vec3& v : gt[k])
                 v *= w;
         };
+        // eval_tet on every slot (or on `some`), then phi summed over all tets at the current
+        // positions; false if a tet is below `hard`.
         const auto evaluate = [&](const std::vector<std::size_t>* some, double& F) {
             const auto n = static_cast<std::ptrdiff_t>(some ? some->size() : nt);
 #pragma omp parallel for schedule(static)
