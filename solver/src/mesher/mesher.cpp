@@ -851,16 +851,20 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
     if (opt.optimise_enabled) {
         t0 = std::chrono::steady_clock::now();
         NodeConstraints c;
-        c.mobility.resize(g.num_nodes());
-        for (std::size_t i = 0; i < g.num_nodes(); ++i)
-            c.mobility[i] = res.kind[i] == NodeKind::interior ? NodeMobility::free
-                            : res.kind[i] == NodeKind::corner ? NodeMobility::fixed
-                                                              : NodeMobility::constrained;
         std::vector<NodeKind>& kind = res.kind;
         std::vector<std::int32_t>& entity = nodes.entity;
-        c.curve.resize(g.num_nodes());
-        for (std::size_t i = 0; i < g.num_nodes(); ++i)
-            c.curve[i] = kind[i] == NodeKind::curve ? entity[i] : -1;
+        // Mobility and feature curve of every node of g, from its kind and entity.
+        const auto set_mobility = [&]() {
+            c.mobility.resize(g.num_nodes());
+            c.curve.resize(g.num_nodes());
+            for (std::size_t i = 0; i < g.num_nodes(); ++i) {
+                c.mobility[i] = kind[i] == NodeKind::interior ? NodeMobility::free
+                                : kind[i] == NodeKind::corner ? NodeMobility::fixed
+                                                              : NodeMobility::constrained;
+                c.curve[i] = kind[i] == NodeKind::curve ? entity[i] : -1;
+            }
+        };
+        set_mobility();
         // A split node lives on the entity its edge shares: interior if either end is interior,
         // the surface of a surface end, the curve of two nodes of one curve (or a corner and a
         // curve node); an edge joining two corners or two different curves is not split.
@@ -1006,14 +1010,7 @@ MeshResult mesh_domain(const Domain& d, const MeshOptions& opt) {
         entity = std::move(best.entity);
         st.optimise = std::move(best.stats);
         if (polish > 0) {
-            c.mobility.resize(g.num_nodes());
-            c.curve.resize(g.num_nodes());
-            for (std::size_t i = 0; i < g.num_nodes(); ++i) {
-                c.mobility[i] = kind[i] == NodeKind::interior ? NodeMobility::free
-                                : kind[i] == NodeKind::corner ? NodeMobility::fixed
-                                                              : NodeMobility::constrained;
-                c.curve[i] = kind[i] == NodeKind::curve ? entity[i] : -1;
-            }
+            set_mobility(); // the kept mesh's nodes
             const double q0 = st.optimise.q_mean_after;
             st.optimise.mean_polish_steps =
                 mean_polish(g, c, polish, opt.optimise.mean_polish_floor);

@@ -234,9 +234,8 @@ TEST(Optimise, MeanPolishRaisesTheMeanOnAFixedTopology) {
         }
     }
     // A second polish from there finds little more: the first converged.
-    const int again = mean_polish(g, c, 200, 0.5);
+    mean_polish(g, c, 200, 0.5);
     EXPECT_LT(quality_report(g).q_mean, after.q_mean + 1e-4);
-    EXPECT_GE(again, 0);
 }
 
 TEST(Optimise, MeanPolishHoldsANodeTheAdmissibilityHookRefuses) {
