@@ -48,7 +48,7 @@ def primitive(r):
         point(r), point(r), r.uniform(0.1, 0.35), r.uniform(0, 0.2))
 
 
-def scene(i, optimise=True):
+def scene(i, optimise=True, advanced=""):
     r = random.Random(i)
     if r.random() < 0.25:
         shape = primitive(r)
@@ -57,6 +57,8 @@ def scene(i, optimise=True):
         shape = "{%s: [%s, %s]}" % (op, primitive(r), primitive(r))
     tets, seed = r.randint(800, 12000), r.randint(1, 5)
     opt = "" if optimise else "  optimise: false\n"
+    if advanced:
+        opt += "  advanced: {%s}\n" % advanced
     return ("mesh:\n  target_tets: %d\n%s  seed: %d\nbodies:\n  - name: b\n    region: 1\n"
             "    shape: %s\n" % (tets, opt, seed, shape))
 
@@ -68,6 +70,8 @@ def main():
     ap.add_argument('--reactor3d', default='build/bin/reactor3d')
     ap.add_argument('--out', default='random_csg')
     ap.add_argument('--no-optimise', action='store_true', help='mesh with optimise: false')
+    ap.add_argument('--advanced', default='',
+                    help="fields added to every scene's mesh.advanced, e.g. 'lattice: a15'")
     a = ap.parse_args()
     if not os.access(a.reactor3d, os.X_OK):
         sys.exit("random_csg_study.py: no executable reactor3d at '%s' (--reactor3d)" % a.reactor3d)
@@ -77,7 +81,7 @@ def main():
     for i in range(a.first, a.last + 1):
         path = os.path.join(a.out, "s%d.yaml" % i)
         with open(path, 'w') as f:
-            f.write(scene(i, not a.no_optimise))
+            f.write(scene(i, not a.no_optimise, a.advanced))
         msh = os.path.join(a.out, "s%d.msh" % i)
         p = subprocess.run([a.reactor3d, 'mesh', path, '-o', msh, '--json'], capture_output=True,
                            text=True, timeout=600)

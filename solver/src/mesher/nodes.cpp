@@ -223,6 +223,43 @@ std::vector<ShellPatch> add_cylinder_shells(const Domain& d, const PlacementOpti
 
 } // namespace
 
+std::vector<Vec3> close_packed_basis(Lattice l) {
+    switch (l) {
+    case Lattice::a15: // Cr3Si: the cube's corners and centre, two atoms on each face
+        return {{0, 0, 0},      {0.5, 0.5, 0.5}, {0.25, 0, 0.5}, {0.75, 0, 0.5},
+                {0, 0.5, 0.25}, {0, 0.5, 0.75},  {0.5, 0.25, 0}, {0.5, 0.75, 0}};
+    case Lattice::c15: { // MgCu2: Mg on the diamond sites, Cu on the pyrochlore sites
+        const Vec3 fcc[4] = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
+        const Vec3 cu[4] = {{0.625, 0.625, 0.625},
+                            {0.625, 0.875, 0.875},
+                            {0.875, 0.625, 0.875},
+                            {0.875, 0.875, 0.625}};
+        std::vector<Vec3> b;
+        for (const Vec3& f : fcc) {
+            b.push_back(f);
+            b.push_back(f + Vec3{0.25, 0.25, 0.25});
+        }
+        const auto wrap = [](double v) { return v >= 1.0 ? v - 1.0 : v; };
+        for (const Vec3& f : fcc)
+            for (const Vec3& c : cu)
+                b.push_back({wrap(f.x + c.x), wrap(f.y + c.y), wrap(f.z + c.z)});
+        return b;
+    }
+    case Lattice::bcc:
+        break;
+    }
+    return {{0, 0, 0}, {0.5, 0.5, 0.5}};
+}
+
+double close_packed_edge(Lattice l, double a) {
+    // Equal tet count: BCC has 2 nodes per a^3 and 6 tets per node; a close-packed Delaunay
+    // has Z/2 - 1 tets per node, Z its mean number of neighbours (a15: 2 of 12, 6 of 14;
+    // c15: 8 of 16, 16 of 12).
+    const double n = static_cast<double>(close_packed_basis(l).size());
+    const double per_node = l == Lattice::a15 ? 5.75 : l == Lattice::c15 ? 17.0 / 3.0 : 6.0;
+    return a * std::cbrt(0.5 * n * per_node / 6.0);
+}
+
 SizeField::SizeField(const Domain& d, const Sizing& s) : s_(s), h_min_(s.h) {
     graded_ = s.h_max > s.h;
     if (graded_) {
@@ -545,13 +582,22 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
             taken.add(p);
         }
     }
-    // Interior: BCC lattice (uniform) or its greedy thinning to the local spacing (graded).
+    // Interior: BCC lattice (uniform) or its greedy thinning to the local spacing (graded); or
+    // a close-packed lattice (opt-in, uniform only).
     const double a = opt.lattice_ratio * h;
-    std::vector<std::vector<Vec3>> slabs = detail::bcc_slabs(bb, a, [&](const Vec3& x) {
+    const auto keep_interior = [&](const Vec3& x) {
         int b = 0;
         return d.sdf(x) < 0 && d.boundary_distance(x, b) > opt.surface_gap * hloc(x) &&
                !(shells && shell.any_within(x, 0.7 * a));
-    });
+    };
+    if (opt.lattice != Lattice::bcc && sf.varies())
+        throw std::invalid_argument("the a15 and c15 lattices need a uniform size: they cannot "
+                                    "be combined with grading, curvature or thickness sizing");
+    std::vector<std::vector<Vec3>> slabs =
+        opt.lattice == Lattice::bcc
+            ? detail::bcc_slabs(bb, a, keep_interior)
+            : detail::basis_slabs(bb, close_packed_edge(opt.lattice, a),
+                                  close_packed_basis(opt.lattice), keep_interior);
     if (curved) {
         // Exclusion radius of the greedy thinning / local h. Measured on a block with a rod of
         // r = 0.15 m in a hole, h = 0.1, fraction 0.25, rate 0.3 (Q mean / min): 0.8 gave

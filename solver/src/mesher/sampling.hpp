@@ -85,6 +85,31 @@ std::vector<std::vector<Vec3>> lattice_slabs(const geometry::Aabb& bb, double a,
     return slabs;
 }
 
+/// The points o + c (i, j, k) + c b, o = bb.lo + (c / 4)(1, 1, 1), for every fractional offset b
+/// of `basis` in [0, 1)^3, of a lattice of cubic cells of edge c over the box bb that `keep`
+/// accepts, by z-slab of cells (slab k in (j, i, basis) order). The same for any thread count.
+template <class Keep>
+std::vector<std::vector<Vec3>> basis_slabs(const geometry::Aabb& bb, double c,
+                                           const std::vector<Vec3>& basis, const Keep& keep) {
+    const Vec3 o = bb.lo + Vec3{0.25 * c, 0.25 * c, 0.25 * c};
+    const Vec3 sz = bb.size();
+    const auto nx = static_cast<long>(sz.x / c) + 1, ny = static_cast<long>(sz.y / c) + 1,
+               nz = static_cast<long>(sz.z / c) + 1;
+    std::vector<std::vector<Vec3>> slabs(static_cast<std::size_t>(nz));
+#pragma omp parallel for schedule(dynamic)
+    for (long k = 0; k < nz; ++k)
+        for (long j = 0; j < ny; ++j)
+            for (long i = 0; i < nx; ++i)
+                for (const Vec3& b : basis) {
+                    const Vec3 x = o + Vec3{(static_cast<double>(i) + b.x) * c,
+                                            (static_cast<double>(j) + b.y) * c,
+                                            (static_cast<double>(k) + b.z) * c};
+                    if (keep(x))
+                        slabs[static_cast<std::size_t>(k)].push_back(x);
+                }
+    return slabs;
+}
+
 /// The points of a body-centred-cubic lattice of edge a over the box bb (first node at
 /// bb.lo + a/2 in each direction) that `keep` accepts, by z-slab (lattice_slabs).
 template <class Keep>

@@ -50,9 +50,20 @@ MeshScene load_mesh_scene(const std::string& path) {
                         "gradient_below", "smooth_below",      "mean_above",     "flip_below",
                         "collapse_below", "polish_mean_above", "odt_iterations", "odt_surface",
                         "shell_rings",    "shell_depth",       "shell_axial",    "repair_rounds",
-                        "mean_polish",    "mean_polish_floor"});
+                        "mean_polish",    "mean_polish_floor", "lattice"});
         const auto pos = yaml::Range::positive();
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
+        if (a->has("lattice")) {
+            const std::string l = a->string_or("lattice", "bcc");
+            if (l == "bcc")
+                o.place.lattice = Lattice::bcc;
+            else if (l == "a15")
+                o.place.lattice = Lattice::a15;
+            else if (l == "c15")
+                o.place.lattice = Lattice::c15;
+            else
+                (*a)["lattice"].fail("must be one of bcc, a15, c15; got '" + l + "'");
+        }
         o.place.surface_spacing = a->number_or("surface_spacing", o.place.surface_spacing, pos);
         o.place.surface_gap = a->number_or("surface_gap", o.place.surface_gap, pos);
         o.relax.r0_ratio = a->number_or("r0_ratio", o.relax.r0_ratio, pos);
@@ -168,6 +179,10 @@ MeshScene load_mesh_scene(const std::string& path) {
     if (!o.place.shell_rings.empty() &&
         (m.has("grading") || m.has("curvature") || m.has("thickness")))
         m["advanced"]["shell_rings"].fail(
+            "needs a uniform size: cannot be combined with 'grading', 'curvature' or 'thickness'");
+    if (o.place.lattice != Lattice::bcc &&
+        (m.has("grading") || m.has("curvature") || m.has("thickness")))
+        m["advanced"]["lattice"].fail(
             "needs a uniform size: cannot be combined with 'grading', 'curvature' or 'thickness'");
     sc.echo = root.dump();
     return sc;

@@ -1,7 +1,9 @@
 // Node placement and the dynamic method: the pair force's shape, constrained nodes staying on
 // their entities, the BCC lattice as an equilibrium, determinism for a seed and thread count.
 #include "../../src/mesher/sampling.hpp"
+#include "r3d/mesher/delaunay.hpp"
 #include "r3d/mesher/nodes.hpp"
+#include "r3d/mesher/quality.hpp"
 #include "r3d/testing/approx.hpp"
 
 #include <algorithm>
@@ -248,4 +250,56 @@ TEST(Nodes, LatticeNearPartsIsTheBoxLatticeRestrictedToThem) {
         ASSERT_LT(norm((*near)[i] - whole[i]), 1e-12) << i; // the same point, to rounding
     // The parts count ~ (0.3 / a + 1)^3 = 52 cells each (with repeats): over a budget, nothing.
     EXPECT_FALSE(detail::bcc_near(bb, a, parts, 1000, inside).has_value());
+}
+
+TEST(Nodes, CloseLatticesTriangulateIntoNearlyRegularTets) {
+    // The Delaunay tets of a 5 x 5 x 5 block of cells of each lattice (edge 1), counted once
+    // each by the centroid in the central 3 x 3 x 3 cells (half-open, shifted off the planes
+    // the centroids can lie on), are a periodic tiling's: per node, Z / 2 - 1 tets (BCC 6,
+    // A15 5.75, C15 17/3, the figures close_packed_edge uses) and the shapes of those
+    // structures (Q = 3 / sqrt(10) for every BCC tet; for A15 0.9487 / 0.9737 / 0.9875, mean
+    // 0.9752 over its tets; for C15 0.9724 / 0.9794 / 1, mean 0.9790; computed independently
+    // with scipy.spatial.Delaunay).
+    struct Case {
+        Lattice l;
+        double per_node, q_mean, q_min;
+    };
+    for (const Case& c : {Case{Lattice::bcc, 6.0, 3 / std::sqrt(10.0), 3 / std::sqrt(10.0)},
+                          Case{Lattice::a15, 5.75, 0.975207, 3 / std::sqrt(10.0)},
+                          Case{Lattice::c15, 17.0 / 3.0, 0.978991, 0.972449}}) {
+        const auto basis = close_packed_basis(c.l);
+        std::vector<Vec3> pts;
+        for (int k = 0; k < 5; ++k)
+            for (int j = 0; j < 5; ++j)
+                for (int i = 0; i < 5; ++i)
+                    for (const Vec3& b : basis)
+                        pts.push_back(b + Vec3{double(i), double(j), double(k)});
+        const auto t = delaunay_tets(pts);
+        std::size_t count = 0;
+        double sum = 0, qmin = 1;
+        for (std::size_t e = 0; e + 3 < t.size(); e += 4) {
+            const Vec3 &p0 = pts[std::size_t(t[e])], &p1 = pts[std::size_t(t[e + 1])],
+                       &p2 = pts[std::size_t(t[e + 2])], &p3 = pts[std::size_t(t[e + 3])];
+            const Vec3 g = (p0 + p1 + p2 + p3) * 0.25;
+            const auto in = [](double v) { return v >= 1.001 && v < 4.001; };
+            if (!(in(g.x) && in(g.y) && in(g.z)))
+                continue;
+            const double q = radius_ratio(p0, p1, p2, p3);
+            ++count;
+            sum += q;
+            qmin = std::min(qmin, q);
+        }
+        const double nodes = 27.0 * static_cast<double>(basis.size());
+        EXPECT_TRUE(Close(static_cast<double>(count) / nodes, c.per_node, {.abs = 1e-12}));
+        EXPECT_TRUE(Close(sum / static_cast<double>(count), c.q_mean, {.abs = 2e-6}));
+        EXPECT_TRUE(Close(qmin, c.q_min, {.abs = 2e-6}));
+    }
+    // The cell edge for BCC's tet count: n / c^3 nodes of (Z / 2 - 1) tets = 12 / a^3.
+    for (Lattice l : {Lattice::a15, Lattice::c15}) {
+        const double c = close_packed_edge(l, 0.5);
+        const double n = static_cast<double>(close_packed_basis(l).size());
+        const double per_node = l == Lattice::a15 ? 5.75 : 17.0 / 3.0;
+        EXPECT_TRUE(Close(n * per_node / (c * c * c), 12.0 / 0.125, {.rel = 1e-12}));
+    }
+    EXPECT_EQ(close_packed_edge(Lattice::bcc, 0.5), 0.5);
 }

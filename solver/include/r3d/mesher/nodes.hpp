@@ -122,8 +122,17 @@ private:
     double h_min_ = 0.0;
 };
 
+/// The interior lattice of a uniform size. bcc: the body-centred cubic lattice of edge a (every
+/// Delaunay tet Q = 3/sqrt(10) = 0.9487). a15 and c15: two tetrahedrally close-packed
+/// crystal structures (the Cr3Si / beta-W type and the MgCu2 Laves phase), whose Delaunay
+/// tets are all nearly regular (Q 0.9487 / 0.9737 / 0.9875 for a15, 0.9724 / 0.9794 / 1 for
+/// c15), laid at the node density that gives BCC's tet count (their ~5.75 and ~5.67 tets per
+/// node against BCC's 6).
+enum class Lattice { bcc, a15, c15 };
+
 struct PlacementOptions {
     Sizing sizing;
+    Lattice lattice = Lattice::bcc;
     double lattice_ratio = 1.0;   ///< BCC cube edge / h
     double surface_gap = 0.6;     ///< interior lattice nodes kept this many h from the boundary
     double surface_spacing = 0.8; ///< surface and curve node spacing / h
@@ -162,6 +171,11 @@ struct RelaxStats {
     double last_max_move = 0.0; ///< / r0
     std::size_t removed = 0;
 };
+
+/// The fractional offsets of one cubic cell of lattice l (bcc: 2, a15: 8, c15: 24 nodes).
+std::vector<Vec3> close_packed_basis(Lattice l);
+/// The cell edge of lattice l with the tet count of a BCC lattice of edge a.
+double close_packed_edge(Lattice l, double a);
 
 /// Step 1: initial nodes. Throws std::invalid_argument when h is not positive or so large that no
 /// interior node fits (the message names both).
