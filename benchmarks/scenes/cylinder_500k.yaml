@@ -4,8 +4,9 @@ mesh:
   target_tets: 524000   # BCC estimate; lands at about 500000 tets after the boundary gap
   seed: 1
   # Smooth every node, not only those of tets below Q 0.9 (solver/src/mesher/README.md: on this
-  # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min).
-  advanced: {smooth_below: 1.0}
+  # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min);
+  # the A15 interior lattice (README, "The close-packed interior lattices").
+  advanced: {smooth_below: 1.0, lattice: a15}
 bodies:
   - name: cylinder
     region: 1

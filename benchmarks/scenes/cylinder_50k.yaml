@@ -5,8 +5,9 @@ mesh:
   seed: 1
   # Smooth every node, not only those of tets below Q 0.9 (solver/src/mesher/README.md: on this
   # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min);
-  # then 50 steps of the global mean polish (README, "The global mean polish").
-  advanced: {smooth_below: 1.0, mean_polish: 50}
+  # the A15 interior lattice (README, "The close-packed interior lattices"); then 50 steps of
+  # the global mean polish (README, "The global mean polish").
+  advanced: {smooth_below: 1.0, lattice: a15, mean_polish: 50}
 bodies:
   - name: cylinder
     region: 1

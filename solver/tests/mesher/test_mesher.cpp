@@ -124,6 +124,7 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
     // The gain is the scene's seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684),
     // +0.0048 (default smoothing), which is why ODT is opt-in (mesher README).
     MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
+    sc.options.place.lattice = Lattice::bcc; // the figures above are with the BCC interior
     const Domain d = scene_domain(sc);
     const QualityReport off = quality_report(mesh_domain(d, sc.options).grid);
     sc.options.odt_iterations = 5;
@@ -143,8 +144,8 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
     // (rings of 16, 16, 11, 6 nodes) and the global mean polish (floor 0.8). Measured: 5130 tets,
     // Q 0.92974 / 0.8049, min dihedral 47.2 deg, volume -1.92 % of 5 pi (16 chords round the
-    // rim), against cylinder_5k.yaml's 4888 tets, 0.9117 / 0.7430, 32.9 deg; without the polish
-    // 0.92953 / 0.8000, 46.1 deg.
+    // rim), against cylinder_5k.yaml's 4782 tets, 0.9130 / 0.7500, 33.3 deg (A15 interior;
+    // BCC 4888, 0.9117 / 0.7430, 32.9 deg); without the polish 0.92953 / 0.8000, 46.1 deg.
     const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const Domain db(base.bodies,
                     {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
@@ -161,6 +162,26 @@ TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
     EXPECT_GE(on.q_min, 0.8); // the polish's floor
     EXPECT_GT(on.min_dihedral_deg, 40.0);
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.025}));
+}
+
+TEST(Mesher, A15LatticeRaisesTheMeanAtTheSameTetCount) {
+    // A cylinder R = 0.5 m, L = 2 m at h = 0.08 m with the default BCC interior and with the
+    // opt-in A15 lattice (mesh.advanced.lattice) at BCC's tet count. Measured: BCC 31 828 tets,
+    // Q 0.9273 / 0.7159; A15 32 248 tets, 0.9423 / 0.7389 (its interior tets 0.95-0.99 against
+    // BCC's 0.9487 each).
+    const Domain d({{"bar", 1, make_cylinder({0, 0, 0}, {0, 0, 2}, 0.5)}},
+                   {.probe = 0.04, .step = 0.008});
+    MeshOptions o;
+    o.size = 0.08;
+    const QualityReport bcc = quality_report(mesh_domain(d, o).grid);
+    o.place.lattice = Lattice::a15;
+    const MeshResult r = mesh_domain(d, o);
+    const QualityReport a15 = quality_report(r.grid);
+    EXPECT_TRUE(Close(static_cast<double>(a15.tets), static_cast<double>(bcc.tets), {.rel = 0.03}));
+    EXPECT_GT(a15.q_mean, bcc.q_mean + 0.012);
+    EXPECT_GT(a15.q_min, bcc.q_min);
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+    EXPECT_TRUE(Close(a15.volume, 0.5 * std::numbers::pi, {.rel = 0.01}));
 }
 
 TEST(Mesher, RodInAHoleConformsAtTheInterface) {
