@@ -112,6 +112,17 @@ add_test(NAME reactor3d_mesh_improve_mean_polish
                  -o ${CMAKE_CURRENT_BINARY_DIR}/gmsh_3k_polished.msh --mean-polish 200 --json)
 set_tests_properties(reactor3d_mesh_improve_mean_polish PROPERTIES LABELS unit
     PASS_REGULAR_EXPRESSION "\"q_mean\": 0\\.90[0-9]+, \"q_min\": 0\\.7[5-9]")
+# The A15 interior lattice in improve's re-triangulated candidates: on the gmsh 3k cylinder the
+# mean goes 0.8951 (BCC) -> 0.8970 (the gmsh 50k cylinder: 0.9294 -> 0.9425, mesher README).
+add_test(NAME reactor3d_mesh_improve_lattice
+         COMMAND $<TARGET_FILE:reactor3d> mesh improve ${_md}/gmsh_cylinder_3k.msh
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/gmsh_3k_a15.msh --lattice a15 --json)
+set_tests_properties(reactor3d_mesh_improve_lattice PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "\"q_mean\": 0\\.89[6-9][0-9]+, \"q_min\": 0\\.7[4-9]")
+add_test(NAME reactor3d_mesh_improve_lattice_unknown
+         COMMAND ${_xf} "--lattice: fcc not in \\{bcc,a15,c15\\}" $<TARGET_FILE:reactor3d> mesh
+                 improve ${_md}/gmsh_cylinder_3k.msh -o never.msh --lattice fcc)
+set_tests_properties(reactor3d_mesh_improve_lattice_unknown PROPERTIES LABELS unit)
 # A coarse external mesh whose improved version loses volume: Gmsh's unoptimised rod with about
 # two elements across its radius (the stability case's 1.2 mm mesh). The in-place candidate is
 # kept and loses 2.41 % of the volume, beyond the 2 % tolerance: a warning says so.

@@ -2,7 +2,7 @@
 # run.sh [BUILD_DIR] [SIZES]: meshes the cylinder R = 1 m, L = 5 m with gmsh 4.8 (Delaunay + its
 # optimiser), TetGen 1.5 (-pq1.2 -O9/7 -o/130), netgen 6.2 (10 optimisation steps; not at 500k) and
 # Reactor3D at about the same tet counts, runs
-# `reactor3d mesh improve` on the other generators' meshes (up to 50k), and writes one JSON quality report
+# `reactor3d mesh improve` (with and without --lattice a15) on the other generators' meshes (up to 50k), and writes one JSON quality report
 # per mesh (with the wall time) into results/, then results/table.md and results/histogram.png.
 #   benchmarks/mesh_compare/run.sh build "5k 50k 500k"
 # Needs the Debian packages gmsh, tetgen and python3-netgen (scripts/setup.sh installs them).
@@ -72,6 +72,12 @@ for s in $sizes; do
         t0=$(now)
         "$r3d" mesh improve "$work/${g}_$s.msh" -o "$work/${g}_${s}_improved.msh" >/dev/null
         report "${g}_${s}_improved" "$work/${g}_${s}_improved.msh" \
+            "$("$py" -c "print($(now) - $t0)")"
+        # ... with the A15 interior lattice in the re-triangulated candidates (--lattice a15)
+        t0=$(now)
+        "$r3d" mesh improve "$work/${g}_$s.msh" -o "$work/${g}_${s}_improved_a15.msh" \
+            --lattice a15 >/dev/null
+        report "${g}_${s}_improved_a15" "$work/${g}_${s}_improved_a15.msh" \
             "$("$py" -c "print($(now) - $t0)")"
     done
 done

@@ -69,6 +69,11 @@ MeshCli::MeshCli(CLI::App& app) {
                      "Steps of the global mean polish after the optimisation (0: off; "
                      "mesher README, 'The global mean polish')")
         ->check(CLI::Range(0, 10000));
+    improve_
+        ->add_option("--lattice", lattice_,
+                     "Interior lattice of the re-triangulated candidates: bcc, a15 or c15 "
+                     "(mesher README, 'The close-packed interior lattices')")
+        ->check(CLI::IsMember({"bcc", "a15", "c15"}));
     improve_->add_flag("--json", json_, "Print the report after improvement as JSON");
     improve_->add_flag("--no-redistribute", no_redistribute_,
                        "Only flips and smoothing (keep the input's connectivity where it is not "
@@ -146,6 +151,9 @@ int MeshCli::run() {
         o.lift = lift_;
         o.relax.max_steps = relax_steps_;
         o.optimise.mean_polish_iterations = mean_polish_;
+        o.interior_lattice = lattice_ == "a15"   ? Lattice::a15
+                             : lattice_ == "c15" ? Lattice::c15
+                                                 : Lattice::bcc;
         const MeshResult res = improve_mesh(g, o);
         write_mesh(out_, res.grid);
         const QualityReport after = quality_report(res.grid);

@@ -1046,15 +1046,19 @@ using detail::SplitMix;
 /// slab: over the whole bounding box of `d`, or, when `parts` is given (the input's tetrahedra's
 /// bounding boxes, for an input that fills a vanishing part of its box), only near them.
 /// nullopt when the parts would need more than 256 lattice cells per input node.
+/// `l` other than BCC: that lattice at BCC's tet count over the whole box (not with `parts`).
 template <class Keep>
 std::optional<std::vector<Vec3>>
 improve_lattice(const Domain& d, const std::vector<geometry::Aabb>* parts, std::size_t input_nodes,
-                double a, const Keep& keep) {
+                double a, Lattice l, const Keep& keep) {
     if (parts)
         return detail::bcc_near(d.bounds(), a, *parts, 256.0 * static_cast<double>(input_nodes),
                                 keep);
     std::vector<Vec3> out;
-    for (const auto& sl : detail::bcc_slabs(d.bounds(), a, keep))
+    for (const auto& sl : l == Lattice::bcc
+                              ? detail::bcc_slabs(d.bounds(), a, keep)
+                              : detail::basis_slabs(d.bounds(), close_packed_edge(l, a),
+                                                    close_packed_basis(l), keep))
         out.insert(out.end(), sl.begin(), sl.end());
     return out;
 }
@@ -1185,10 +1189,11 @@ NodeSet resample_boundary(const TetGrid& in, const std::vector<std::int32_t>& bf
             taken.add(p);
         }
         const std::size_t n_boundary = nodes.size();
-        const auto lattice = improve_lattice(d, parts, in.num_nodes(), a, [&](const Vec3& x) {
-            int b = 0;
-            return d.sdf(x) < 0 && d.boundary_distance(x, b) > po.surface_gap * a;
-        });
+        const auto lattice =
+            improve_lattice(d, parts, in.num_nodes(), a, po.lattice, [&](const Vec3& x) {
+                int b = 0;
+                return d.sdf(x) < 0 && d.boundary_distance(x, b) > po.surface_gap * a;
+            });
         if (!lattice)
             break; // the best pass so far (or none)
         for (const Vec3& p : *lattice)
@@ -1582,6 +1587,9 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
                       1 / box_ratio, box.x, box.y, box.z);
         }
         const std::vector<geometry::Aabb>* near = parts.empty() ? nullptr : &parts;
+        if (near && opt.interior_lattice != Lattice::bcc)
+            log::info("improve: the lattices near the input's tetrahedra are BCC (the requested "
+                      "close-packed lattice is built over whole boxes only)");
         const auto skipped = [](const char* name) {
             log::info("improve: candidate '{}' skipped: its lattice would need more than 256 "
                       "cells per input node",
@@ -1594,10 +1602,11 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             std::optional<std::vector<Vec3>> lattice;
             double a_prev = a;
             for (int pass = 0; pass < 3; ++pass) {
-                auto pts = improve_lattice(d, near, in.num_nodes(), a, [&](const Vec3& x) {
-                    int b = 0;
-                    return d.sdf(x) < 0 && d.boundary_distance(x, b) > 0.6 * a;
-                });
+                auto pts = improve_lattice(
+                    d, near, in.num_nodes(), a, opt.interior_lattice, [&](const Vec3& x) {
+                        int b = 0;
+                        return d.sdf(x) < 0 && d.boundary_distance(x, b) > 0.6 * a;
+                    });
                 if (!pts) { // over the budget: the previous pass's lattice, if any
                     a = a_prev;
                     break;
@@ -1637,6 +1646,7 @@ MeshResult improve_mesh(const TetGrid& in, const ImproveOptions& opt_in) {
             const auto t0 = std::chrono::steady_clock::now();
             double a = 0;
             PlacementOptions po;
+            po.lattice = opt.interior_lattice;
             NodeSet nodes = resample_boundary(in, bf, d, in.num_nodes(), po, near, a);
             const double t_sample = seconds_since(t0);
             if (nodes.size() > 0) {

@@ -36,6 +36,7 @@ private:
     int passes_ = 8;
     int relax_steps_ = 300;
     int mean_polish_ = 0;
+    std::string lattice_ = "bcc";
 };
 
 } // namespace r3d::mesher

@@ -90,6 +90,10 @@ struct ImproveOptions {
     /// the smooth surface through the input's boundary nodes (cubic PN triangles from its
     /// normals; `--lift`): the volume lost to the facets' chords is won back.
     bool lift = false;
+    /// The interior lattice of candidates (c) and (d) (`--lattice`; nodes.hpp Lattice). An input
+    /// that fills a vanishing part of its bounding box keeps BCC (only its lattice is built near
+    /// the input's tetrahedra).
+    Lattice interior_lattice = Lattice::bcc;
     RelaxOptions relax;
     OptimiseOptions optimise;
 };
