@@ -72,8 +72,8 @@ r3d_mesh_cli_fail(mean_polish_negative
                   "mean_polish_negative.yaml:4:.*mesh.advanced.mean_polish: must be in \\[0, 10000\\], got -5")
 r3d_mesh_cli_fail(lattice_unknown
                   "lattice_unknown.yaml:5:.*mesh.advanced.lattice: must be one of bcc, a15, c15; got 'fcc'")
-r3d_mesh_cli_fail(lattice_and_curvature
-                  "lattice_and_curvature.yaml:6:.*lattice: needs a uniform size: cannot be combined with 'grading'")
+r3d_mesh_cli_fail(lattice_and_grading
+                  "lattice_and_grading.yaml:6:.*mesh.advanced.lattice: cannot be combined with 'grading'")
 r3d_mesh_cli_fail(open_stl "open.stl: the STL surface is not closed: 4 open edges, 0 non-manifold edges; first: the edge .* is used by 1 triangle")
 add_test(NAME reactor3d_mesh_missing_file
          COMMAND ${_xf} "File does not exist: .*nope.yaml" $<TARGET_FILE:reactor3d> mesh

@@ -583,16 +583,17 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
         }
     }
     // Interior: BCC lattice (uniform) or its greedy thinning to the local spacing (graded); or
-    // a close-packed lattice (opt-in, uniform only).
+    // a close-packed lattice (opt-in; not graded), which curvature or thickness sizing thins as
+    // the BCC one where h(x) < h.
     const double a = opt.lattice_ratio * h;
     const auto keep_interior = [&](const Vec3& x) {
         int b = 0;
         return d.sdf(x) < 0 && d.boundary_distance(x, b) > opt.surface_gap * hloc(x) &&
                !(shells && shell.any_within(x, 0.7 * a));
     };
-    if (opt.lattice != Lattice::bcc && sf.varies())
-        throw std::invalid_argument("the a15 and c15 lattices need a uniform size: they cannot "
-                                    "be combined with grading, curvature or thickness sizing");
+    if (opt.lattice != Lattice::bcc && graded)
+        throw std::invalid_argument("the a15 and c15 lattices cannot be combined with grading "
+                                    "(only with a uniform, curvature or thickness size)");
     std::vector<std::vector<Vec3>> slabs =
         opt.lattice == Lattice::bcc
             ? detail::bcc_slabs(bb, a, keep_interior)

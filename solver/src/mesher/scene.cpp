@@ -180,10 +180,9 @@ MeshScene load_mesh_scene(const std::string& path) {
         (m.has("grading") || m.has("curvature") || m.has("thickness")))
         m["advanced"]["shell_rings"].fail(
             "needs a uniform size: cannot be combined with 'grading', 'curvature' or 'thickness'");
-    if (o.place.lattice != Lattice::bcc &&
-        (m.has("grading") || m.has("curvature") || m.has("thickness")))
-        m["advanced"]["lattice"].fail(
-            "needs a uniform size: cannot be combined with 'grading', 'curvature' or 'thickness'");
+    if (o.place.lattice != Lattice::bcc && m.has("grading"))
+        m["advanced"]["lattice"].fail("cannot be combined with 'grading' (only with a uniform, "
+                                      "curvature or thickness size)");
     sc.echo = root.dump();
     return sc;
 }

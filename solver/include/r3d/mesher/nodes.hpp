@@ -126,8 +126,9 @@ private:
 /// Delaunay tet Q = 3/sqrt(10) = 0.9487). a15 and c15: two tetrahedrally close-packed
 /// crystal structures (the Cr3Si / beta-W type and the MgCu2 Laves phase), whose Delaunay
 /// tets are all nearly regular (Q 0.9487 / 0.9737 / 0.9875 for a15, 0.9724 / 0.9794 / 1 for
-/// c15), laid at the node density that gives BCC's tet count (their ~5.75 and ~5.67 tets per
-/// node against BCC's 6).
+/// c15), laid at the node density that gives BCC's tet count (their 5.75 and 17/3 tets per
+/// node against BCC's 6). Not with a graded size; with curvature or thickness sizing the lattice
+/// stays where h(x) = h and the finer parts get the thinned fine BCC lattice as before.
 enum class Lattice { bcc, a15, c15 };
 
 struct PlacementOptions {

@@ -1,7 +1,7 @@
-# The close-packed lattices need a uniform size: with curvature sizing they are refused.
+# The close-packed lattices are laid at one spacing: with a graded size they are refused.
 mesh:
   size: 0.1
-  curvature: {fraction: 0.5}
+  grading: {h_max: 0.2, rate: 0.5}
   advanced:
     lattice: a15
 bodies:
