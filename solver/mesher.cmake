@@ -72,6 +72,8 @@ r3d_mesh_cli_fail(mean_polish_negative
                   "mean_polish_negative.yaml:4:.*mesh.advanced.mean_polish: must be in \\[0, 10000\\], got -5")
 r3d_mesh_cli_fail(lattice_unknown
                   "lattice_unknown.yaml:5:.*mesh.advanced.lattice: must be one of bcc, a15, c15; got 'fcc'")
+r3d_mesh_cli_fail(lattice_shift_range
+                  "lattice_shift_range.yaml:5:.*mesh.advanced.lattice_shift\\[1\\]: must be in \\[0, 1\\), got 1")
 r3d_mesh_cli_fail(lattice_and_grading
                   "lattice_and_grading.yaml:6:.*mesh.advanced.lattice: cannot be combined with 'grading'")
 r3d_mesh_cli_fail(open_stl "open.stl: the STL surface is not closed: 4 open edges, 0 non-manifold edges; first: the edge .* is used by 1 triangle")

@@ -594,11 +594,23 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     if (opt.lattice != Lattice::bcc && graded)
         throw std::invalid_argument("the a15 and c15 lattices cannot be combined with grading "
                                     "(only with a uniform, curvature or thickness size)");
+    // lattice_shift s moves the lattice's origin by s - 1 cells (the same lattice as + s); the
+    // box it fills grows by a cell at the top, so it still covers bb.
+    const double cell = close_packed_edge(opt.lattice, a);
+    geometry::Aabb lb = bb;
+    const auto shift = [&](double& lo, double& hi, double sh) {
+        if (sh > 0) {
+            lo -= (1.0 - sh) * cell;
+            hi += cell;
+        }
+    };
+    shift(lb.lo.x, lb.hi.x, opt.lattice_shift.x);
+    shift(lb.lo.y, lb.hi.y, opt.lattice_shift.y);
+    shift(lb.lo.z, lb.hi.z, opt.lattice_shift.z);
     std::vector<std::vector<Vec3>> slabs =
         opt.lattice == Lattice::bcc
-            ? detail::bcc_slabs(bb, a, keep_interior)
-            : detail::basis_slabs(bb, close_packed_edge(opt.lattice, a),
-                                  close_packed_basis(opt.lattice), keep_interior);
+            ? detail::bcc_slabs(lb, a, keep_interior)
+            : detail::basis_slabs(lb, cell, close_packed_basis(opt.lattice), keep_interior);
     if (curved) {
         // Exclusion radius of the greedy thinning / local h. Measured on a block with a rod of
         // r = 0.15 m in a hole, h = 0.1, fraction 0.25, rate 0.3 (Q mean / min): 0.8 gave

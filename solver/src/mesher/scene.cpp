@@ -50,7 +50,7 @@ MeshScene load_mesh_scene(const std::string& path) {
                         "gradient_below", "smooth_below",      "mean_above",     "flip_below",
                         "collapse_below", "polish_mean_above", "odt_iterations", "odt_surface",
                         "shell_rings",    "shell_depth",       "shell_axial",    "repair_rounds",
-                        "mean_polish",    "mean_polish_floor", "lattice"});
+                        "mean_polish",    "mean_polish_floor", "lattice",        "lattice_shift"});
         const auto pos = yaml::Range::positive();
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
         if (a->has("lattice")) {
@@ -63,6 +63,15 @@ MeshScene load_mesh_scene(const std::string& path) {
                 o.place.lattice = Lattice::c15;
             else
                 (*a)["lattice"].fail("must be one of bcc, a15, c15; got '" + l + "'");
+        }
+        if (const auto ls = a->optional("lattice_shift")) {
+            const auto e = ls->elements();
+            if (e.size() != 3)
+                ls->fail(
+                    fmt::format("needs 3 fractions of the cell edge (x, y, z), got {}", e.size()));
+            const yaml::Range frac{0.0, 1.0, false, true};
+            o.place.lattice_shift = {e[0].as_number(frac), e[1].as_number(frac),
+                                     e[2].as_number(frac)};
         }
         o.place.surface_spacing = a->number_or("surface_spacing", o.place.surface_spacing, pos);
         o.place.surface_gap = a->number_or("surface_gap", o.place.surface_gap, pos);

@@ -303,3 +303,46 @@ TEST(Nodes, CloseLatticesTriangulateIntoNearlyRegularTets) {
     }
     EXPECT_EQ(close_packed_edge(Lattice::bcc, 0.5), 0.5);
 }
+
+TEST(Nodes, LatticeShiftMovesTheInteriorLatticeByAFractionOfItsCell) {
+    // The cylinder at h = 0.1: every interior node placed with lattice_shift s sits on the
+    // unshifted lattice moved by s cells (BCC: corners at bb.lo + a/2 + a (i, j, k) and the
+    // centres; A15: bb.lo + c/4 + c (i, j, k) + its basis), and the shift changes the set.
+    const Domain d = cylinder_domain();
+    const Vec3 lo = d.bounds().lo;
+    for (Lattice l : {Lattice::bcc, Lattice::a15}) {
+        PlacementOptions po{.sizing = {.h = 0.1}, .lattice = l};
+        const double c = close_packed_edge(l, 0.1);
+        const Vec3 first =
+            l == Lattice::bcc ? Vec3{0.05, 0.05, 0.05} : Vec3{0.25 * c, 0.25 * c, 0.25 * c};
+        const auto basis = close_packed_basis(l);
+        const auto on_lattice = [&](const Vec3& p, const Vec3& s) {
+            const Vec3 f = (p - lo - first) * (1.0 / c) - s;
+            for (const Vec3& b : basis) {
+                const Vec3 g = f - b;
+                const auto whole = [](double v) { return std::abs(v - std::round(v)) < 1e-9; };
+                if (whole(g.x) && whole(g.y) && whole(g.z))
+                    return true;
+            }
+            return false;
+        };
+        const Vec3 s{0.5, 0.25, 0.125};
+        for (const Vec3& shift : {Vec3{0, 0, 0}, s}) {
+            po.lattice_shift = shift;
+            const NodeSet n = place_nodes(d, po);
+            std::size_t interior = 0, on = 0, on_unshifted = 0;
+            for (std::size_t i = 0; i < n.size(); ++i) {
+                if (n.kind[i] != NodeKind::interior)
+                    continue;
+                ++interior;
+                on += on_lattice(n.x[i], shift) ? 1 : 0;
+                on_unshifted += on_lattice(n.x[i], {0, 0, 0}) ? 1 : 0;
+            }
+            ASSERT_GT(interior, 100u);
+            EXPECT_EQ(on, interior);
+            if (shift.x > 0) {
+                EXPECT_EQ(on_unshifted, 0u); // half a cell in x: no node on the old lattice
+            }
+        }
+    }
+}

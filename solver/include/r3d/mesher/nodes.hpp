@@ -122,7 +122,7 @@ private:
     double h_min_ = 0.0;
 };
 
-/// The interior lattice of a uniform size. bcc: the body-centred cubic lattice of edge a (every
+/// The interior lattice. bcc: the body-centred cubic lattice of edge a (every
 /// Delaunay tet Q = 3/sqrt(10) = 0.9487). a15 and c15: two tetrahedrally close-packed
 /// crystal structures (the Cr3Si / beta-W type and the MgCu2 Laves phase), whose Delaunay
 /// tets are all nearly regular (Q 0.9487 / 0.9737 / 0.9875 for a15, 0.9724 / 0.9794 / 1 for
@@ -134,6 +134,10 @@ enum class Lattice { bcc, a15, c15 };
 struct PlacementOptions {
     Sizing sizing;
     Lattice lattice = Lattice::bcc;
+    /// The interior lattice moved by this fraction of its cell edge along x, y, z (each in
+    /// [0, 1); zero: the lattice as it always was, BCC's first node a/2 and a close-packed
+    /// cell's corner c/4 in from the bounding box's low corner).
+    Vec3 lattice_shift{0, 0, 0};
     double lattice_ratio = 1.0;   ///< BCC cube edge / h
     double surface_gap = 0.6;     ///< interior lattice nodes kept this many h from the boundary
     double surface_spacing = 0.8; ///< surface and curve node spacing / h
