@@ -282,54 +282,33 @@ TEST(Mesher, CurvatureSizingRefinesTheHoleAndKeepsItsVolume) {
     EXPECT_TRUE(Close(sf({0.5 + r + 0.1, 0.5, 0.5}), 0.0675, {.rel = 1e-12})); // 0.1 m off
     EXPECT_TRUE(Close(sf({0.5, 0.5, 0.5}), 0.0375 + 0.3 * r, {.rel = 1e-12})); // rod axis
     EXPECT_EQ(sf({0.05, 0.05, 0.5}), 0.1);                                     // far: h
-    MeshOptions o;
-    o.size = 0.1;
-    o.place.sizing = sz;
-    const MeshResult m = mesh_domain(d, o);
-    const QualityReport q = quality_report(m.grid);
-    EXPECT_EQ(m.stats.interface_crossings, 0u);
-    EXPECT_EQ(m.stats.boundary_faces_off_surface, 0u);
-    ASSERT_EQ(q.region_volumes.size(), 2u);
     const double rod_v = std::numbers::pi * r * r;
-    EXPECT_TRUE(Close(q.region_volumes[1].second, rod_v, {.rel = 0.01}));
-    EXPECT_TRUE(Close(q.region_volumes[0].second, 1.0 - rod_v, {.rel = 0.005}));
     // Measured with the CLI: Q 0.862 / 0.687 (uniform 0.879 / 0.680), rod -0.62 %, block +0.05 %.
-    EXPECT_GT(q.q_min, 0.6);
-    EXPECT_GT(q.q_mean, 0.84);
+    // With the A15 interior lattice where h(x) = h (the refined parts near the hole get the
+    // thinned fine BCC lattice as with BCC): 32 287 tets, 0.8629 / 0.6846, rod -0.62 %, block
+    // +0.05 %; on a block this refined the lattice changes little (on the reactor slice it lifts
+    // Q min, README).
+    for (Lattice l : {Lattice::bcc, Lattice::a15}) {
+        MeshOptions o;
+        o.size = 0.1;
+        o.place.sizing = sz;
+        o.place.lattice = l;
+        const MeshResult m = mesh_domain(d, o);
+        const QualityReport q = quality_report(m.grid);
+        EXPECT_EQ(m.stats.interface_crossings, 0u);
+        EXPECT_EQ(m.stats.boundary_faces_off_surface, 0u);
+        ASSERT_EQ(q.region_volumes.size(), 2u);
+        EXPECT_TRUE(Close(q.region_volumes[1].second, rod_v, {.rel = 0.01}));
+        EXPECT_TRUE(Close(q.region_volumes[0].second, 1.0 - rod_v, {.rel = 0.005}));
+        EXPECT_GT(q.q_min, 0.6);
+        EXPECT_GT(q.q_mean, 0.84);
+    }
     // Uniform at the same h the rod is short by more than 2 %.
     MeshOptions u;
     u.size = 0.1;
     const QualityReport qu = quality_report(mesh_domain(d, u).grid);
     ASSERT_EQ(qu.region_volumes.size(), 2u);
     EXPECT_LT(qu.region_volumes[1].second, 0.98 * rod_v);
-}
-
-TEST(Mesher, CurvatureSizingWithTheA15LatticeKeepsTheHoleAndConforms) {
-    // The block of the test above with the A15 interior lattice where h(x) = h (the refined
-    // parts near the hole get the thinned fine BCC lattice as with BCC). Measured: 32 287 tets,
-    // Q 0.8629 / 0.6846, rod -0.62 %, block +0.05 % (with BCC, above: 0.862 / 0.687): on a block
-    // this refined the lattice changes little; on the reactor slice it lifts Q min (README).
-    const double r = 0.15;
-    const auto block = make_difference(make_box({0, 0, 0}, {1, 1, 1}),
-                                       {make_cylinder({0.5, 0.5, -0.1}, {0.5, 0.5, 1.1}, r)});
-    const auto rod = make_cylinder({0.5, 0.5, 0}, {0.5, 0.5, 1}, r);
-    const Domain d({{"block", 1, block}, {"rod", 2, rod}}, {.probe = 0.05, .step = 0.01});
-    MeshOptions o;
-    o.size = 0.1;
-    o.place.sizing.h = 0.1;
-    o.place.sizing.curvature = 0.25;
-    o.place.sizing.curvature_rate = 0.3;
-    o.place.lattice = Lattice::a15;
-    const MeshResult m = mesh_domain(d, o);
-    const QualityReport q = quality_report(m.grid);
-    EXPECT_EQ(m.stats.interface_crossings, 0u);
-    EXPECT_EQ(m.stats.boundary_faces_off_surface, 0u);
-    ASSERT_EQ(q.region_volumes.size(), 2u);
-    const double rod_v = std::numbers::pi * r * r;
-    EXPECT_TRUE(Close(q.region_volumes[1].second, rod_v, {.rel = 0.01}));
-    EXPECT_TRUE(Close(q.region_volumes[0].second, 1.0 - rod_v, {.rel = 0.005}));
-    EXPECT_GT(q.q_min, 0.6);
-    EXPECT_GT(q.q_mean, 0.84);
 }
 
 TEST(Mesher, ThicknessSizingMeshesAPlateThinnerThanTheSize) {
