@@ -151,9 +151,7 @@ int MeshCli::run() {
         o.lift = lift_;
         o.relax.max_steps = relax_steps_;
         o.optimise.mean_polish_iterations = mean_polish_;
-        o.interior_lattice = lattice_ == "a15"   ? Lattice::a15
-                             : lattice_ == "c15" ? Lattice::c15
-                                                 : Lattice::bcc;
+        o.interior_lattice = lattice_from_name(lattice_).value_or(Lattice::bcc); // checked
         const MeshResult res = improve_mesh(g, o);
         write_mesh(out_, res.grid);
         const QualityReport after = quality_report(res.grid);

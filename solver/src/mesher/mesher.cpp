@@ -1055,10 +1055,7 @@ improve_lattice(const Domain& d, const std::vector<geometry::Aabb>* parts, std::
         return detail::bcc_near(d.bounds(), a, *parts, 256.0 * static_cast<double>(input_nodes),
                                 keep);
     std::vector<Vec3> out;
-    for (const auto& sl : l == Lattice::bcc
-                              ? detail::bcc_slabs(d.bounds(), a, keep)
-                              : detail::basis_slabs(d.bounds(), close_packed_edge(l, a),
-                                                    close_packed_basis(l), keep))
+    for (const auto& sl : detail::lattice_points(d.bounds(), a, l, keep))
         out.insert(out.end(), sl.begin(), sl.end());
     return out;
 }

@@ -251,6 +251,16 @@ std::vector<Vec3> close_packed_basis(Lattice l) {
     return {{0, 0, 0}, {0.5, 0.5, 0.5}};
 }
 
+std::optional<Lattice> lattice_from_name(std::string_view name) {
+    if (name == "bcc")
+        return Lattice::bcc;
+    if (name == "a15")
+        return Lattice::a15;
+    if (name == "c15")
+        return Lattice::c15;
+    return std::nullopt;
+}
+
 double close_packed_edge(Lattice l, double a) {
     // Equal tet count: BCC has 2 nodes per a^3 and 6 tets per node; a close-packed Delaunay
     // has Z/2 - 1 tets per node, Z its mean number of neighbours (a15: 2 of 12, 6 of 14;
@@ -608,9 +618,7 @@ NodeSet place_nodes(const Domain& d, const PlacementOptions& opt) {
     shift(lb.lo.y, lb.hi.y, opt.lattice_shift.y);
     shift(lb.lo.z, lb.hi.z, opt.lattice_shift.z);
     std::vector<std::vector<Vec3>> slabs =
-        opt.lattice == Lattice::bcc
-            ? detail::bcc_slabs(lb, a, keep_interior)
-            : detail::basis_slabs(lb, cell, close_packed_basis(opt.lattice), keep_interior);
+        detail::lattice_points(lb, a, opt.lattice, keep_interior);
     if (curved) {
         // Exclusion radius of the greedy thinning / local h. Measured on a block with a rod of
         // r = 0.15 m in a hole, h = 0.1, fraction 0.25, rate 0.3 (Q mean / min): 0.8 gave

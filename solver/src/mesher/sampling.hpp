@@ -4,6 +4,7 @@
 // lattice points of a box.
 #include "r3d/geometry/shape.hpp"
 #include "r3d/geometry/vec3.hpp"
+#include "r3d/mesher/nodes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -119,6 +120,16 @@ std::vector<std::vector<Vec3>> bcc_slabs(const geometry::Aabb& bb, double a, con
             return x;
         return std::nullopt;
     });
+}
+
+/// The interior lattice l at BCC's tet count for edge a over bb (bcc_slabs, or basis_slabs with
+/// close_packed_edge and close_packed_basis), by z-slab.
+template <class Keep>
+std::vector<std::vector<Vec3>> lattice_points(const geometry::Aabb& bb, double a, Lattice l,
+                                              const Keep& keep) {
+    if (l == Lattice::bcc)
+        return bcc_slabs(bb, a, keep);
+    return basis_slabs(bb, close_packed_edge(l, a), close_packed_basis(l), keep);
 }
 
 /// The same BCC lattice as bcc_slabs(bb, a, keep), flattened in its order (slab by slab), but

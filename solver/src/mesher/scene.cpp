@@ -55,14 +55,10 @@ MeshScene load_mesh_scene(const std::string& path) {
         o.place.lattice_ratio = a->number_or("lattice_ratio", o.place.lattice_ratio, pos);
         if (a->has("lattice")) {
             const std::string l = a->string_or("lattice", "bcc");
-            if (l == "bcc")
-                o.place.lattice = Lattice::bcc;
-            else if (l == "a15")
-                o.place.lattice = Lattice::a15;
-            else if (l == "c15")
-                o.place.lattice = Lattice::c15;
-            else
+            const auto lat = lattice_from_name(l);
+            if (!lat)
                 (*a)["lattice"].fail("must be one of bcc, a15, c15; got '" + l + "'");
+            o.place.lattice = *lat;
         }
         if (const auto ls = a->optional("lattice_shift")) {
             const auto e = ls->elements();

@@ -22,6 +22,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 namespace r3d::mesher {
@@ -179,6 +181,8 @@ struct RelaxStats {
 
 /// The fractional offsets of one cubic cell of lattice l (bcc: 2, a15: 8, c15: 24 nodes).
 std::vector<Vec3> close_packed_basis(Lattice l);
+/// The lattice named "bcc", "a15" or "c15" (scene field and CLI option); nullopt otherwise.
+std::optional<Lattice> lattice_from_name(std::string_view name);
 /// The cell edge of lattice l with the tet count of a BCC lattice of edge a.
 double close_packed_edge(Lattice l, double a);
 
