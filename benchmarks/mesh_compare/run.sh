@@ -61,11 +61,6 @@ for s in $sizes; do
     t0=$(now)
     "$r3d" mesh "$root/benchmarks/scenes/cylinder_$s.yaml" -o "$work/reactor3d_$s.msh" >/dev/null
     report "reactor3d_$s" "$work/reactor3d_$s.msh" "$("$py" -c "print($(now) - $t0)")"
-    if [ "$s" = 5k ]; then # the opt-in structured cylinder shell (cylinder_5k_shell.yaml)
-        t0=$(now)
-        "$r3d" mesh "$root/benchmarks/scenes/cylinder_5k_shell.yaml" -o "$work/shell_5k.msh" >/dev/null
-        report "reactor3d_shell_5k" "$work/shell_5k.msh" "$("$py" -c "print($(now) - $t0)")"
-    fi
 
     [ "$s" = 500k ] && continue # improve at 500k: ~5 min on the shared machine (four candidates)
     for g in $gens; do

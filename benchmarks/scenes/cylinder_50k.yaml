@@ -5,9 +5,11 @@ mesh:
   seed: 1
   # Smooth every node, not only those of tets below Q 0.9 (solver/src/mesher/README.md: on this
   # cylinder it raises the mean and the worst dihedral; on the reactor scene it lowers Q min);
-  # the A15 interior lattice (README, "The close-packed interior lattices"); then 50 steps of
-  # the global mean polish (README, "The global mean polish").
-  advanced: {smooth_below: 1.0, lattice: a15, mean_polish: 50}
+  # the A15 interior lattice (README, "The close-packed interior lattices"); the max-min
+  # gradient ascent on every ball whose worst tet is below 0.78, not 0.75 (lifts Q min from
+  # 0.749956 to 0.750162); then 50 steps of the global mean polish (README, "The global mean
+  # polish").
+  advanced: {smooth_below: 1.0, lattice: a15, gradient_below: 0.78, mean_polish: 50}
 bodies:
   - name: cylinder
     region: 1

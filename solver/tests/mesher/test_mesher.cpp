@@ -117,19 +117,22 @@ TEST(Mesher, PolishRaisesTheMeanAndKeepsTheWorstTets) {
 }
 
 TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
-    // benchmarks/scenes/cylinder_5k.yaml (R = 1 m, L = 5 m, ~4.9k tets) with and without the
-    // opt-in ODT steps (mesh.advanced: {odt_iterations: 5, odt_surface: true}). Measured with the
-    // scene's smooth_below 1.0: off 0.9117 / 0.7430 (4888 tets), on 0.9156 / 0.7500 (4811 tets);
-    // with the default smoothing 0.9114 / 0.7437 and 0.9160 / 0.7501; deterministic per seed.
-    // The gain is the scene's seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684),
-    // +0.0048 (default smoothing), which is why ODT is opt-in (mesher README).
-    MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
-    sc.options.place.lattice = Lattice::bcc; // the figures above are with the BCC interior
-    const Domain d = scene_domain(sc);
-    const QualityReport off = quality_report(mesh_domain(d, sc.options).grid);
-    sc.options.odt_iterations = 5;
-    sc.options.odt_surface = true;
-    const MeshResult r = mesh_domain(d, sc.options);
+    // The 5k cylinder (R = 1 m, L = 5 m, target_tets 6100, ~4.9k tets; benchmarks/scenes/
+    // cylinder_5k.yaml before its structured shell, 2026-12-17) with the BCC interior and
+    // smooth_below 1.0, with and without the opt-in ODT steps (mesh.advanced: {odt_iterations: 5,
+    // odt_surface: true}). Measured: off 0.9117 / 0.7430 (4888 tets), on 0.9156 / 0.7500 (4811
+    // tets); with the default smoothing 0.9114 / 0.7437 and 0.9160 / 0.7501; deterministic per
+    // seed. The gain is the seed's (1): seeds 2-4 gave +0.0009, -0.0012 (Q min 0.684), +0.0048
+    // (default smoothing), which is why ODT is opt-in (mesher README).
+    MeshOptions o;
+    o.size = size_for_tets(5 * std::numbers::pi, 6100, o.place.lattice_ratio);
+    const Domain d({{"cylinder", 1, make_cylinder({0, 0, 0}, {0, 0, 5}, 1.0)}},
+                   {.probe = 0.5 * o.size, .step = 0.1 * o.size}); // as the CLI probes
+    o.optimise.smooth_below = 1.0;
+    const QualityReport off = quality_report(mesh_domain(d, o).grid);
+    o.odt_iterations = 5;
+    o.odt_surface = true;
+    const MeshResult r = mesh_domain(d, o);
     const QualityReport on = quality_report(r.grid);
     EXPECT_GT(on.tets, 4500u);
     EXPECT_LT(on.tets, 5500u);
@@ -140,28 +143,28 @@ TEST(Mesher, OdtSmoothingRaisesTheFiveThousandTetCylindersMean) {
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.015}));
 }
 
-TEST(Mesher, CylinderShellRaisesTheFiveThousandTetCylindersQuality) {
-    // benchmarks/scenes/cylinder_5k_shell.yaml: the 5k cylinder with the structured shell
-    // (rings of 16, 16, 11, 6 nodes) and the global mean polish (floor 0.8). Measured: 5130 tets,
-    // Q 0.92974 / 0.8049, min dihedral 47.2 deg, volume -1.92 % of 5 pi (16 chords round the
-    // rim), against cylinder_5k.yaml's 4782 tets, 0.9130 / 0.7500, 33.3 deg (A15 interior;
-    // BCC 4888, 0.9117 / 0.7430, 32.9 deg); without the polish 0.92953 / 0.8000, 46.1 deg.
-    const MeshScene base = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
-    const Domain db(base.bodies,
-                    {.probe = 0.5 * base.options.size, .step = 0.1 * base.options.size});
-    const QualityReport off = quality_report(mesh_domain(db, base.options).grid);
-    const MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k_shell.yaml"));
+TEST(Mesher, FiveThousandTetCylinderReachesTheMeanOfTheIssue) {
+    // benchmarks/scenes/cylinder_5k.yaml: the structured shell (rings of 16, 16, 11, 6 nodes), the
+    // axis filled from the A15 lattice moved by lattice_shift [0.5833, 0.0833, 0], and the global
+    // mean polish (floor 0.8). Measured: 5154 tets, Q 0.93114 / 0.8049, min dihedral 47.2 deg,
+    // volume -1.92 % of 5 pi (16 chords round the rim); the same scene with the BCC lattice and
+    // no shift (cylinder_5k_shell.yaml until 2026-12-17): 5130 tets, 0.92974 / 0.8049, 47.2 deg.
+    MeshScene sc = load_mesh_scene(source_path("benchmarks/scenes/cylinder_5k.yaml"));
     const Domain d = scene_domain(sc);
     const MeshResult r = mesh_domain(d, sc.options);
     const QualityReport on = quality_report(r.grid);
     EXPECT_GT(on.tets, 4500u);
     EXPECT_LT(on.tets, 5500u);
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
-    EXPECT_GT(on.q_mean, 0.9296); // the polish's +0.0002 (deterministic per seed)
-    EXPECT_GT(on.q_mean, off.q_mean + 0.015);
-    EXPECT_GE(on.q_min, 0.8); // the polish's floor
+    EXPECT_GT(on.q_mean, 0.931); // the issue asks 0.93 (deterministic per seed)
+    EXPECT_GE(on.q_min, 0.8);    // the polish's floor
     EXPECT_GT(on.min_dihedral_deg, 40.0);
     EXPECT_TRUE(Close(on.volume, 5 * std::numbers::pi, {.rel = 0.025}));
+    sc.options.place.lattice = Lattice::bcc;
+    sc.options.place.lattice_shift = {0, 0, 0};
+    const QualityReport bcc = quality_report(mesh_domain(d, sc.options).grid);
+    EXPECT_GT(on.q_mean, bcc.q_mean + 0.001);
+    EXPECT_LT(bcc.q_mean, 0.93);
 }
 
 TEST(Mesher, A15LatticeRaisesTheMeanAtTheSameTetCount) {

@@ -76,9 +76,9 @@ TEST(MesherFull, Cylinder50k) {
     const MeshResult r = mesh_scene("benchmarks/scenes/cylinder_50k.yaml");
     const QualityReport q = quality_report(r.grid);
     EXPECT_TRUE(Close(static_cast<double>(q.tets), 50000.0, {.rel = 0.1}));
-    EXPECT_GT(q.q_mean, 0.949);          // measured 0.9501, A15 (the issue asks 0.93, hopes 0.94)
-    EXPECT_GT(q.q_min, 0.73);            // measured 0.750 (the issue asks 0.73)
-    EXPECT_GT(q.min_dihedral_deg, 30.0); // measured 32.5 (the issue's goal: no angle under 30)
+    EXPECT_GT(q.q_mean, 0.949);          // measured 0.95005, A15 (the issue asks 0.93, hopes 0.94)
+    EXPECT_GE(q.q_min, 0.75);            // measured 0.750162 (the issue asks 0.73, hopes 0.75)
+    EXPECT_GT(q.min_dihedral_deg, 30.0); // measured 33.0 (the issue's goal: no angle under 30)
     EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
     EXPECT_TRUE(Close(q.volume, 5 * std::numbers::pi, {.rel = 0.005})); // the issue's 0.5 %
 }
