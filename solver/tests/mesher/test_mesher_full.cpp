@@ -83,6 +83,20 @@ TEST(MesherFull, Cylinder50k) {
     EXPECT_TRUE(Close(q.volume, 5 * std::numbers::pi, {.rel = 0.005})); // the issue's 0.5 %
 }
 
+TEST(MesherFull, Cylinder500k) {
+    // benchmarks/scenes/cylinder_500k.yaml: A15 interior, two shell rings of 88, gradient_below
+    // 0.78. Measured 503 489 tets, Q 0.959394 / 0.751752, 31.3 deg, volume -0.064 %; 18.3 s
+    // (median of five; the issue's 30 s is a benchmark, benchmarks/RESULTS.md, not asserted).
+    const MeshResult r = mesh_scene("benchmarks/scenes/cylinder_500k.yaml");
+    const QualityReport q = quality_report(r.grid);
+    EXPECT_TRUE(Close(static_cast<double>(q.tets), 500000.0, {.rel = 0.1}));
+    EXPECT_GT(q.q_mean, 0.959);          // the issue asks 0.93, hopes 0.94
+    EXPECT_GE(q.q_min, 0.75);            // the issue asks 0.73, hopes 0.75
+    EXPECT_GT(q.min_dihedral_deg, 30.0); // the issue's goal: no angle under 30
+    EXPECT_EQ(r.stats.boundary_faces_off_surface, 0u);
+    EXPECT_TRUE(Close(q.volume, 5 * std::numbers::pi, {.rel = 0.001}));
+}
+
 TEST(MesherFull, ReactorLikeSceneConformsAndKeepsEveryHole) {
     const MeshResult r = mesh_scene("benchmarks/scenes/reactor.yaml");
     const QualityReport q = quality_report(r.grid);
