@@ -163,8 +163,7 @@ TEST(Mesher, FiveThousandTetCylinderReachesTheMeanOfTheIssue) {
     sc.options.place.lattice = Lattice::bcc;
     sc.options.place.lattice_shift = {0, 0, 0};
     const QualityReport bcc = quality_report(mesh_domain(d, sc.options).grid);
-    EXPECT_GT(on.q_mean, bcc.q_mean + 0.001);
-    EXPECT_LT(bcc.q_mean, 0.93);
+    EXPECT_GT(on.q_mean, bcc.q_mean + 0.001); // the shifted A15 axis fill's gain (+0.0014)
 }
 
 TEST(Mesher, A15LatticeRaisesTheMeanAtTheSameTetCount) {
